@@ -1,0 +1,1 @@
+"""The ``vimiqp`` command line: one module per subcommand, all thin."""

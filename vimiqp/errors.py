@@ -1,0 +1,38 @@
+"""The exception tree of vimiqp.
+
+Only the CLI catches these: it prints one line and sets the exit status.
+Infeasible problems and time limits are *results*, never exceptions.
+"""
+
+from __future__ import annotations
+
+
+class VimiqpError(Exception):
+    """Base class of every error vimiqp raises on purpose."""
+
+
+class ScenarioError(VimiqpError):
+    """A scenario file breaks the `vimiqp.scenario/1` format.
+
+    The message reads ``FILE: KEY: what is wrong (got VALUE)``.
+    """
+
+    def __init__(self, file: str, key: str, problem: str, line: int | None = None) -> None:
+        self.file = file
+        self.key = key
+        self.problem = problem
+        self.line = line
+        where = f"{file}:{line}" if line is not None else file
+        super().__init__(f"{where}: {key}: {problem}")
+
+
+class PlanFileError(VimiqpError):
+    """A plan file is malformed (not `vimiqp.plan/1`)."""
+
+
+class GeometryError(VimiqpError):
+    """Geometry that cannot be processed (degenerate polygons, empty free space)."""
+
+
+class SolverError(VimiqpError):
+    """The solver is missing or crashed (not: infeasible or out of time)."""

@@ -1,0 +1,1 @@
+"""Geometry: polygons, C-free slices and their convex regions."""

@@ -1,0 +1,83 @@
+"""Planner options: one frozen, validated object.
+
+The keys of a scenario's ``planner:`` block map onto the first fields; the
+others are tuning knobs with defaults chosen by measurement (docs/design.md).
+Angles here are radians; lengths metres; times seconds.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields, replace
+from typing import Any
+
+
+@dataclass(frozen=True)
+class PlannerOptions:
+    """Every option of the planner, validated on construction."""
+
+    # --- the scenario file's planner block (vimiqp.scenario/1) ---
+    slices: int = 7
+    slice_range: tuple[float, float] = (-math.pi / 2, math.pi / 2)
+    dt: float = 0.1
+    max_samples: int = 20
+    mccormick_segments: int = 12
+    seed: int = 0
+    time_limit: float = 120.0
+    # --- solver ---
+    solver: str = "highs"
+    mip_gap: float = 1e-3  # relative gap of the final (cost) contact optimisation
+    # --- geometry tolerances (metres) ---
+    touch_tolerance: float = 1e-6  # a pose touching the environment is in C-free
+    contact_tolerance: float = 2e-3  # object/environment distance that counts as contact
+    finger_radius: float = 2e-3  # fingers keep this clearance from walls
+    # --- motion level ---
+    max_step_translation: float = 0.05  # metres the object may move in one step
+    max_step_rotation: float = math.radians(10.0)  # radians it may turn in one step
+    p_inside: float = 0.5  # p1 of Sec. IV-B: sample inside the region
+    p_edge: float = 0.375  # p2: sample on an edge; the rest on a vertex
+    # --- contact optimisation ---
+    slip_speed: float = 1e-3  # m/s below which a contact point counts as sticking
+    weight_force: float = 1.0  # J: squared finger forces
+    weight_acceleration: float = 1e-3  # J: squared finger accelerations
+    weight_margin: float = 0.1  # J: friction-cone robustness margin beta (Fig. 6)
+    incremental: bool = True  # solve only a window of recent steps plus the new motion
+    window: int = 4  # steps of the accepted prefix left free in incremental mode
+
+    def __post_init__(self) -> None:
+        _check(self.slices >= 1, "slices", "at least 1", self.slices)
+        lo, hi = self.slice_range
+        _check(lo <= hi if self.slices > 1 else lo <= hi, "slice_range", "lo <= hi", self.slice_range)
+        _check(self.slices == 1 or hi > lo, "slice_range", "a non-empty range", self.slice_range)
+        for name in ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rotation",
+                     "contact_tolerance", "slip_speed"):
+            value = getattr(self, name)
+            _check(math.isfinite(value) and value > 0, name, "a positive number", value)
+        _check(self.max_samples >= 1, "max_samples", "at least 1", self.max_samples)
+        _check(self.mccormick_segments >= 1, "mccormick_segments", "at least 1",
+               self.mccormick_segments)
+        _check(self.window >= 0, "window", "0 or more", self.window)
+        _check(0 <= self.p_inside and 0 <= self.p_edge and self.p_inside + self.p_edge <= 1,
+               "p_inside/p_edge", "probabilities summing to at most 1",
+               (self.p_inside, self.p_edge))
+
+    def with_overrides(self, **changes: Any) -> PlannerOptions:
+        """Return a copy with the given fields replaced (``None`` values are ignored)."""
+        known = {f.name for f in fields(self)}
+        unknown = set(changes) - known
+        if unknown:
+            raise ValueError(f"unknown planner options: {sorted(unknown)}")
+        return replace(self, **{k: v for k, v in changes.items() if v is not None})
+
+    def slice_angles(self) -> tuple[float, ...]:
+        """The regular orientation slices (radians), both ends of the range included."""
+        lo, hi = self.slice_range
+        if self.slices == 1:
+            return (lo,)
+        step = (hi - lo) / (self.slices - 1)
+        return tuple(lo + k * step for k in range(self.slices))
+
+
+def _check(ok: bool, name: str, expected: str, got: object) -> None:
+    if not ok:
+        raise ValueError(f"planner.{name}: expected {expected} (got {got!r})")

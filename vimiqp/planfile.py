@@ -1,0 +1,311 @@
+"""Plan files (`vimiqp.plan/1`, see docs/plan-format.md): dataclasses, JSON, atomic writes.
+
+Everything is SI and in the world frame; angles in radians. A plan file is
+self-contained: it carries the world, the object and every force, so that
+``verify`` and ``render`` need nothing else.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+from vimiqp.errors import PlanFileError
+
+FORMAT = "vimiqp.plan/1"
+Status = Literal["solved", "no_path", "infeasible", "timeout"]
+STATUSES: tuple[str, ...] = ("solved", "no_path", "infeasible", "timeout")
+Vec = tuple[float, float]
+
+
+@dataclass(frozen=True)
+class FingerState:
+    """One finger at one step: world position (m), force on the object (N), facet or None."""
+
+    position: Vec
+    force: Vec
+    facet: int | None
+
+
+@dataclass(frozen=True)
+class ContactForce:
+    """A force (N) the environment applies at a world ``point``; ``normal`` points into the object."""
+
+    point: Vec
+    force: Vec
+    normal: Vec | None = None
+
+
+@dataclass(frozen=True)
+class Step:
+    """The state at time ``t`` (s): pose (x, y, theta) and every force acting."""
+
+    t: float
+    pose: tuple[float, float, float]
+    fingers: tuple[FingerState, ...]
+    environment_forces: tuple[ContactForce, ...] = ()
+    ground_forces: tuple[ContactForce, ...] = ()
+
+
+@dataclass(frozen=True)
+class PlanObject:
+    """Body-frame outline (CCW), centre of mass, mass (kg), inertia about the com (kg m^2)."""
+
+    vertices: tuple[Vec, ...]
+    com: Vec
+    mass: float
+    inertia: float
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A whole plan file."""
+
+    scenario: str
+    status: Status
+    plane: str
+    dt: float
+    gravity: Vec
+    object: PlanObject
+    boundary: tuple[Vec, ...]
+    obstacles: tuple[tuple[Vec, ...], ...]
+    friction_finger: float
+    friction_environment: float
+    friction_ground: float | None
+    start: tuple[float, float, float]
+    goal: tuple[float, float, float]
+    steps: tuple[Step, ...] = ()
+    message: str = ""
+    stats: dict[str, Any] = field(default_factory=dict)
+    node_path: tuple[int, ...] = ()
+
+
+def plan_to_dict(plan: Plan) -> dict[str, Any]:
+    """The JSON-ready dict of a plan, keys in the order of the format."""
+    return {
+        "format": FORMAT,
+        "scenario": plan.scenario,
+        "status": plan.status,
+        "message": plan.message,
+        "plane": plan.plane,
+        "dt": plan.dt,
+        "gravity": list(plan.gravity),
+        "object": {
+            "vertices": [list(v) for v in plan.object.vertices],
+            "com": list(plan.object.com),
+            "mass": plan.object.mass,
+            "inertia": plan.object.inertia,
+        },
+        "environment": {
+            "boundary": [list(v) for v in plan.boundary],
+            "obstacles": [[list(v) for v in poly] for poly in plan.obstacles],
+        },
+        "friction": {
+            "finger": plan.friction_finger,
+            "environment": plan.friction_environment,
+            "ground": plan.friction_ground,
+        },
+        "start": list(plan.start),
+        "goal": list(plan.goal),
+        "steps": [_step_to_dict(s) for s in plan.steps],
+        "stats": plan.stats,
+        "node_path": list(plan.node_path),
+    }
+
+
+def _step_to_dict(step: Step) -> dict[str, Any]:
+    return {
+        "t": step.t,
+        "pose": list(step.pose),
+        "fingers": [
+            {"position": list(f.position), "force": list(f.force), "facet": f.facet}
+            for f in step.fingers
+        ],
+        "environment_forces": [_contact_to_dict(c) for c in step.environment_forces],
+        "ground_forces": [_contact_to_dict(c) for c in step.ground_forces],
+    }
+
+
+def _contact_to_dict(contact: ContactForce) -> dict[str, Any]:
+    out: dict[str, Any] = {"point": list(contact.point), "force": list(contact.force)}
+    if contact.normal is not None:
+        out["normal"] = list(contact.normal)
+    return out
+
+
+def write_plan(plan: Plan, path: str | Path) -> Path:
+    """Write the plan as JSON atomically (temporary file, then rename)."""
+    return write_json_atomic(plan_to_dict(plan), path)
+
+
+def write_json_atomic(data: Any, path: str | Path) -> Path:
+    """Write ``data`` as JSON so that a reader never sees a half-written file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            json.dump(data, fh, indent=1, allow_nan=False, default=_json_default)
+            fh.write("\n")
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def _json_default(value: Any) -> Any:
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+def read_plan(path: str | Path) -> Plan:
+    """Read and check a plan file; malformed files raise PlanFileError saying what is wrong."""
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise PlanFileError(f"{path}: cannot be read ({exc.strerror})") from None
+    except json.JSONDecodeError as exc:
+        raise PlanFileError(f"{path}: not JSON: {exc.msg} at line {exc.lineno}") from None
+    return plan_from_dict(data, str(path))
+
+
+def plan_from_dict(data: Any, source: str = "<plan>") -> Plan:
+    """Build a Plan from parsed JSON, checking every key the format requires."""
+    r = _Reader(source)
+    d = r.mapping(data, "<top>")
+    if d.get("format", FORMAT) != FORMAT:
+        r.bad("format", f"expected {FORMAT!r}", d.get("format"))
+    status = d.get("status")
+    if status not in STATUSES:
+        r.bad("status", f"one of {', '.join(STATUSES)}", status)
+    obj = r.mapping(r.key(d, "object"), "object")
+    env = r.mapping(r.key(d, "environment"), "environment")
+    fr = r.mapping(r.key(d, "friction"), "friction")
+    ground = fr.get("ground")
+    return Plan(
+        scenario=str(r.key(d, "scenario")),
+        status=status,
+        plane=str(r.key(d, "plane")),
+        dt=r.number(r.key(d, "dt"), "dt", positive=True),
+        gravity=r.vec(r.key(d, "gravity"), "gravity"),
+        object=PlanObject(
+            vertices=r.points(r.key(obj, "vertices"), "object.vertices", minimum=3),
+            com=r.vec(r.key(obj, "com"), "object.com"),
+            mass=r.number(r.key(obj, "mass"), "object.mass", positive=True),
+            inertia=r.number(r.key(obj, "inertia"), "object.inertia", positive=True),
+        ),
+        boundary=r.points(r.key(env, "boundary"), "environment.boundary", minimum=3),
+        obstacles=tuple(
+            r.points(p, f"environment.obstacles[{i}]", minimum=3)
+            for i, p in enumerate(r.sequence(env.get("obstacles", []), "environment.obstacles"))
+        ),
+        friction_finger=r.number(r.key(fr, "finger"), "friction.finger"),
+        friction_environment=r.number(r.key(fr, "environment"), "friction.environment"),
+        friction_ground=None if ground is None else r.number(ground, "friction.ground"),
+        start=r.pose(r.key(d, "start"), "start"),
+        goal=r.pose(r.key(d, "goal"), "goal"),
+        steps=tuple(r.step(s, i) for i, s in enumerate(r.sequence(d.get("steps", []), "steps"))),
+        message=str(d.get("message", "")),
+        stats=dict(r.mapping(d.get("stats", {}), "stats")),
+        node_path=tuple(int(n) for n in r.sequence(d.get("node_path", []), "node_path")),
+    )
+
+
+class _Reader:
+    """Checks pieces of a parsed plan and raises PlanFileError naming the key."""
+
+    def __init__(self, source: str) -> None:
+        self.source = source
+
+    def bad(self, key: str, expected: str, got: Any) -> None:
+        shown = repr(got)
+        if len(shown) > 60:
+            shown = shown[:57] + "..."
+        raise PlanFileError(f"{self.source}: {key}: expected {expected} (got {shown})")
+
+    def key(self, d: dict[str, Any], name: str) -> Any:
+        if name not in d:
+            raise PlanFileError(f"{self.source}: {name}: missing")
+        return d[name]
+
+    def mapping(self, value: Any, key: str) -> dict[str, Any]:
+        if not isinstance(value, dict):
+            self.bad(key, "a mapping", value)
+        return value  # type: ignore[no-any-return]
+
+    def sequence(self, value: Any, key: str) -> list[Any]:
+        if not isinstance(value, list):
+            self.bad(key, "a list", value)
+        return value  # type: ignore[no-any-return]
+
+    def number(self, value: Any, key: str, positive: bool = False) -> float:
+        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+            self.bad(key, "a finite number", value)
+        if positive and value <= 0:
+            self.bad(key, "a positive number", value)
+        return float(value)
+
+    def vec(self, value: Any, key: str) -> Vec:
+        seq = self.sequence(value, key)
+        if len(seq) != 2:
+            self.bad(key, "a pair [x, y]", value)
+        return (self.number(seq[0], key), self.number(seq[1], key))
+
+    def pose(self, value: Any, key: str) -> tuple[float, float, float]:
+        seq = self.sequence(value, key)
+        if len(seq) != 3:
+            self.bad(key, "a pose [x, y, theta]", value)
+        return (self.number(seq[0], key), self.number(seq[1], key), self.number(seq[2], key))
+
+    def points(self, value: Any, key: str, minimum: int = 0) -> tuple[Vec, ...]:
+        seq = self.sequence(value, key)
+        if len(seq) < minimum:
+            self.bad(key, f"at least {minimum} points", value)
+        return tuple(self.vec(p, f"{key}[{i}]") for i, p in enumerate(seq))
+
+    def contact(self, value: Any, key: str) -> ContactForce:
+        d = self.mapping(value, key)
+        normal = d.get("normal")
+        return ContactForce(
+            point=self.vec(self.key(d, "point"), f"{key}.point"),
+            force=self.vec(self.key(d, "force"), f"{key}.force"),
+            normal=None if normal is None else self.vec(normal, f"{key}.normal"),
+        )
+
+    def step(self, value: Any, i: int) -> Step:
+        key = f"steps[{i}]"
+        d = self.mapping(value, key)
+        fingers = []
+        for c, f in enumerate(self.sequence(self.key(d, "fingers"), f"{key}.fingers")):
+            fd = self.mapping(f, f"{key}.fingers[{c}]")
+            facet = fd.get("facet")
+            if facet is not None and (isinstance(facet, bool) or not isinstance(facet, int)):
+                self.bad(f"{key}.fingers[{c}].facet", "an integer or null", facet)
+            fingers.append(FingerState(
+                position=self.vec(self.key(fd, "position"), f"{key}.fingers[{c}].position"),
+                force=self.vec(self.key(fd, "force"), f"{key}.fingers[{c}].force"),
+                facet=facet,
+            ))
+        return Step(
+            t=self.number(self.key(d, "t"), f"{key}.t"),
+            pose=self.pose(self.key(d, "pose"), f"{key}.pose"),
+            fingers=tuple(fingers),
+            environment_forces=tuple(
+                self.contact(c, f"{key}.environment_forces[{j}]")
+                for j, c in enumerate(self.sequence(d.get("environment_forces", []),
+                                                    f"{key}.environment_forces"))
+            ),
+            ground_forces=tuple(
+                self.contact(c, f"{key}.ground_forces[{j}]")
+                for j, c in enumerate(self.sequence(d.get("ground_forces", []),
+                                                    f"{key}.ground_forces"))
+            ),
+        )

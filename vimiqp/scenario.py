@@ -1,0 +1,144 @@
+"""Scenario files (`vimiqp.scenario/1`, see docs/scenario-format.md) as frozen dataclasses.
+
+Angles are degrees in the file and radians in every dataclass. Lengths metres,
+masses kilograms, forces newtons. Polygons are stored counter-clockwise.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+
+from vimiqp.errors import ScenarioError
+from vimiqp.geometry.polygons import (
+    Point,
+    centroid,
+    counter_clockwise,
+    inertia_about_centroid,
+    radius_of_gyration,
+)
+from vimiqp.options import PlannerOptions
+
+FORMAT = "vimiqp.scenario/1"
+Plane = Literal["sagittal", "traversal"]
+GRAVITY = 9.81  # m/s^2
+
+
+@dataclass(frozen=True)
+class Pose:
+    """Pose of the body origin in the world frame: metres and radians."""
+
+    x: float
+    y: float
+    theta: float
+
+    def as_tuple(self) -> tuple[float, float, float]:
+        return (self.x, self.y, self.theta)
+
+
+@dataclass(frozen=True)
+class ObjectShape:
+    """The manipulated rigid body: outline in the body frame (CCW) and mass (kg)."""
+
+    vertices: tuple[Point, ...]
+    mass: float = 0.1
+
+    @property
+    def com(self) -> Point:
+        """Centre of mass in the body frame (the polygon's centroid, uniform density)."""
+        return centroid(self.vertices)
+
+    @property
+    def inertia(self) -> float:
+        """Moment of inertia about the centre of mass (kg m^2)."""
+        return inertia_about_centroid(self.vertices, self.mass)
+
+    @property
+    def radius_of_gyration(self) -> float:
+        """sqrt(I / m) in metres."""
+        return radius_of_gyration(self.vertices)
+
+    @property
+    def radius(self) -> float:
+        """Largest distance from the centre of mass to a vertex (m)."""
+        cx, cy = self.com
+        return max(math.hypot(x - cx, y - cy) for x, y in self.vertices)
+
+
+@dataclass(frozen=True)
+class Environment:
+    """The world: free space is the interior of ``boundary`` minus the ``obstacles``."""
+
+    boundary: tuple[Point, ...]
+    obstacles: tuple[tuple[Point, ...], ...] = ()
+
+
+@dataclass(frozen=True)
+class Friction:
+    """Coulomb coefficients (dimensionless)."""
+
+    finger: float = 0.1
+    environment: float = 0.1
+    ground: float = 0.3
+
+
+@dataclass(frozen=True)
+class Fingers:
+    """Point fingers: how many, and the bound on each force's norm (N)."""
+
+    count: int = 2
+    max_force: float = 10.0
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One planning problem, as read from a scenario file."""
+
+    name: str
+    plane: Plane
+    object: ObjectShape
+    environment: Environment
+    start: Pose
+    goal: Pose
+    friction: Friction = field(default_factory=Friction)
+    fingers: Fingers = field(default_factory=Fingers)
+    planner: PlannerOptions = field(default_factory=PlannerOptions)
+    description: str = ""
+    source: str = "<memory>"
+
+    @property
+    def gravity(self) -> tuple[float, float]:
+        """In-plane gravity (m/s^2): along -y in the sagittal plane, none in the traversal."""
+        return (0.0, -GRAVITY) if self.plane == "sagittal" else (0.0, 0.0)
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario file; raise ScenarioError naming file and key."""
+    from vimiqp.scenario_checks import parse_scenario  # validation lives beside the types
+
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ScenarioError(str(path), "<file>", f"cannot be read ({exc.strerror})") from None
+    return parse_scenario(text, str(path))
+
+
+def parse_yaml(text: str, source: str) -> Any:
+    """YAML text to Python data, with syntax errors as ScenarioError."""
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        line = mark.line + 1 if mark is not None else None
+        problem = getattr(exc, "problem", None) or "invalid YAML"
+        raise ScenarioError(source, "<yaml>", f"syntax error: {problem}", line) from None
+
+
+def ccw(vertices: Any) -> tuple[Point, ...]:
+    """Counter-clockwise tuple of points."""
+    return counter_clockwise(vertices)
