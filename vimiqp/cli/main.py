@@ -14,10 +14,7 @@ def cli() -> None:
 
 
 def _register() -> None:
-    from vimiqp.cli import validate
-
-    cli.add_command(validate.validate)
-    for module_name in ("roadmap", "plan", "verify", "render", "batch", "bench"):
+    for module_name in ("validate", "roadmap", "plan", "verify", "render", "batch", "bench"):
         try:
             module = __import__(f"vimiqp.cli.{module_name}", fromlist=[module_name])
         except ModuleNotFoundError as exc:
