@@ -1,0 +1,182 @@
+"""verify_plan: exact synthetic plans pass; each corruption fails the rule it breaks."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+
+import pytest
+import synthetic_plans as sp
+
+from vimiqp.planfile import ContactForce, FingerState, Plan
+from vimiqp.scenario import Environment, ObjectShape, Pose, Scenario
+from vimiqp.verify import (
+    CONE_TOL,
+    FORCE_BALANCE_TOL,
+    PENETRATION_TOL,
+    Verification,
+    verify_plan,
+)
+
+
+def check(result: Verification, name: str):  # type: ignore[no-untyped-def]
+    return next(c for c in result.checks if c.name == name)
+
+
+def failed_rules(result: Verification) -> set[int]:
+    return {c.rule for c in result.failures}
+
+
+@pytest.mark.parametrize("build", sp.ALL_PLANS.values(), ids=sp.ALL_PLANS.keys())
+def test_exact_synthetic_plans_pass(build) -> None:  # type: ignore[no-untyped-def]
+    result = verify_plan(build())
+    assert result.passed, result.failures
+    # balances hold to rounding, not merely within the tolerance
+    assert check(result, "force balance").value < 1e-12
+    assert check(result, "torque balance").value < 1e-12
+
+
+def test_result_is_json_ready_and_names_every_rule() -> None:
+    data = json.loads(json.dumps(verify_plan(sp.block_carried()).as_dict(), allow_nan=False))
+    assert data["passed"] is True
+    assert {c["rule"] for c in data["checks"]} == {1, 2, 3, 4, 5}
+
+
+def test_finger_force_outside_cone_fails_rule_3_only() -> None:
+    result = verify_plan(sp.finger_outside_cone(sp.block_carried(), step=3))
+    cone = check(result, "finger cone")
+    assert not cone.passed and cone.where.startswith("step 3")
+    # lift 0.49 N, squeeze 1.5 * 0.49 / 0.3 / 3 = 0.82 N: tangential excess 0.49 - 0.3 * 0.82
+    assert cone.value == pytest.approx(0.5 * sp.MASS * sp.G * (1 - 0.5), rel=1e-9)
+    assert failed_rules(result) == {3}
+
+
+def test_finger_off_its_facet_fails_rule_3() -> None:
+    result = verify_plan(sp.finger_off_facet(sp.block_carried(), step=3, gap=0.01))
+    on_facet = check(result, "finger on facet")
+    assert not on_facet.passed
+    assert on_facet.value == pytest.approx(0.01)
+    assert on_facet.where == "step 3, finger 0"
+
+
+def test_sticking_finger_that_slides_fails_rule_3_only() -> None:
+    result = verify_plan(sp.sticking_drift(sp.block_carried(), from_step=4, slide=1e-3))
+    sticking = check(result, "finger sticking")
+    assert sticking.value == pytest.approx(1e-3) and sticking.where == "steps 3-4, finger 0"
+    assert failed_rules(result) == {3}
+
+
+def test_block_sunk_into_the_floor_fails_rule_2_with_its_depth() -> None:
+    result = verify_plan(sp.sunk(sp.block_resting_on_floor(), depth=0.005))
+    penetration = check(result, "penetration")
+    assert penetration.value == pytest.approx(0.005, abs=1e-9)
+    assert 2 in failed_rules(result) and 1 not in failed_rules(result)
+
+
+def test_touching_the_floor_is_not_penetration() -> None:
+    assert check(verify_plan(sp.block_resting_on_floor()), "penetration").value == 0.0
+
+
+def test_removed_floor_force_leaves_half_the_weight_unbalanced() -> None:
+    result = verify_plan(sp.force_removed(sp.block_resting_on_floor(), step=2))
+    force = check(result, "force balance")
+    assert force.value == pytest.approx(0.5) and force.where == "step 2"
+    # the remaining corner force at 0.1 m from the centre: torque m g / 2 * 0.1 / (m g * 0.1414)
+    assert check(result, "torque balance").value == pytest.approx(0.05 / math.hypot(0.1, 0.1))
+    assert 5 in failed_rules(result)
+
+
+def test_wrong_goal_fails_rule_1() -> None:
+    result = verify_plan(sp.wrong_goal(sp.block_carried(), offset=0.1))
+    endpoint = check(result, "endpoint position")
+    assert endpoint.value == pytest.approx(0.1) and endpoint.where.startswith("goal")
+    assert failed_rules(result) == {1}
+
+
+def test_ground_force_not_opposing_motion_fails_rule_4_only() -> None:
+    result = verify_plan(sp.ground_not_opposing(sp.block_pushed_traversal(), angle=0.1))
+    opposing = check(result, "ground force opposes motion")
+    assert opposing.value == pytest.approx(0.1) and opposing.where.startswith("step 3")
+    assert failed_rules(result) == {4}
+
+
+def test_ground_friction_above_mu_m_g_fails_rule_4() -> None:
+    plan = sp.block_pushed_traversal()
+    doubled = dataclasses.replace(plan, friction_ground=plan.friction_ground / 2)  # type: ignore[operator]
+    total = check(verify_plan(doubled), "ground force sum")
+    assert not total.passed
+    assert total.value == pytest.approx(0.15 * sp.MASS * sp.G)  # 0.3 m g used, 0.15 m g allowed
+
+
+def test_pulling_environment_force_fails_the_cone() -> None:
+    plan = sp.block_resting_on_floor()
+    steps = list(plan.steps)
+    pull = ContactForce(point=(-0.1, 0.0), force=(0.0, -0.2), normal=(0.0, 1.0))
+    steps[1] = dataclasses.replace(steps[1], environment_forces=(pull,) + steps[1].environment_forces[1:])
+    cone = check(verify_plan(dataclasses.replace(plan, steps=tuple(steps))), "environment cone")
+    assert cone.value == pytest.approx(0.2) and cone.value > CONE_TOL
+
+
+def test_idle_finger_inside_the_object_fails_rule_3() -> None:
+    plan = sp.block_resting_on_floor()
+    steps = list(plan.steps)
+    inside = FingerState(position=(0.0, 0.15), force=(0.0, 0.0), facet=None)
+    steps[0] = dataclasses.replace(steps[0], fingers=(inside, steps[0].fingers[1]))
+    clearance = check(verify_plan(dataclasses.replace(plan, steps=tuple(steps))),
+                      "idle finger clearance")
+    assert clearance.value == pytest.approx(0.05) and clearance.where == "step 0, finger 0"
+
+
+def test_penetration_between_steps_is_caught() -> None:
+    """A jump across an obstacle: both endpoints free, the straight path goes through it."""
+    plan = sp.block_resting_on_floor(steps=2)
+    wall = ((-0.02, 0.0), (0.02, 0.0), (0.02, 0.5), (-0.02, 0.5))
+    left, right = (-0.3, 0.1, 0.0), (0.3, 0.1, 0.0)
+    steps = (dataclasses.replace(plan.steps[0], pose=left, environment_forces=()),
+             dataclasses.replace(plan.steps[1], pose=right, environment_forces=()))
+    jumped = dataclasses.replace(plan, obstacles=(wall,), steps=steps, start=left, goal=right)
+    penetration = check(verify_plan(jumped), "penetration")
+    assert penetration.where.startswith("between steps 0 and 1")
+    assert penetration.value > PENETRATION_TOL
+
+
+def test_unsolved_plan_passes_only_without_steps() -> None:
+    plan = sp.block_carried()
+    empty = verify_plan(dataclasses.replace(plan, status="infeasible", steps=()))
+    assert empty.passed and [c.name for c in empty.checks] == ["no steps for unsolved plan"]
+    assert not verify_plan(dataclasses.replace(plan, status="timeout")).passed
+
+
+def test_wrong_gravity_is_caught() -> None:
+    plan = dataclasses.replace(sp.block_resting_on_floor(), gravity=(0.0, 0.0))
+    result = verify_plan(plan)
+    assert not check(result, "gravity of the plane").passed
+    assert check(result, "force balance").value > FORCE_BALANCE_TOL
+
+
+def _scenario_of(plan: Plan, **changes: object) -> Scenario:
+    base = Scenario(
+        name=plan.scenario, plane=plan.plane,  # type: ignore[arg-type]
+        object=ObjectShape(vertices=plan.object.vertices, mass=plan.object.mass),
+        environment=Environment(boundary=plan.boundary, obstacles=plan.obstacles),
+        start=Pose(*plan.start), goal=Pose(*plan.goal))
+    return dataclasses.replace(base, **changes)  # type: ignore[arg-type]
+
+
+def test_plan_matches_its_scenario() -> None:
+    plan = sp.block_carried()
+    result = verify_plan(plan, _scenario_of(plan))
+    assert result.passed and check(result, "matches scenario").rule == 0
+    # vertices listed from another corner are the same outline
+    rotated = plan.object.vertices[2:] + plan.object.vertices[:2]
+    shifted = _scenario_of(plan, object=ObjectShape(vertices=rotated, mass=sp.MASS))
+    assert verify_plan(plan, shifted).passed
+
+
+def test_plan_of_another_scenario_fails_rule_0() -> None:
+    plan = sp.block_carried()
+    moved_goal = _scenario_of(plan, goal=Pose(0.0, 0.44, math.radians(1.0)))
+    match = check(verify_plan(plan, moved_goal), "matches scenario")
+    assert not match.passed and match.where == "goal"
+    assert match.value == pytest.approx(math.radians(1.0))
