@@ -1,0 +1,1 @@
+"""Pictures of roadmaps and plans (matplotlib, Agg backend only; never a window)."""
