@@ -113,7 +113,8 @@ def test_pulling_environment_force_fails_the_cone() -> None:
     plan = sp.block_resting_on_floor()
     steps = list(plan.steps)
     pull = ContactForce(point=(-0.1, 0.0), force=(0.0, -0.2), normal=(0.0, 1.0))
-    steps[1] = dataclasses.replace(steps[1], environment_forces=(pull,) + steps[1].environment_forces[1:])
+    rest = steps[1].environment_forces[1:]
+    steps[1] = dataclasses.replace(steps[1], environment_forces=(pull, *rest))
     cone = check(verify_plan(dataclasses.replace(plan, steps=tuple(steps))), "environment cone")
     assert cone.value == pytest.approx(0.2) and cone.value > CONE_TOL
 

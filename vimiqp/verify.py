@@ -28,6 +28,7 @@ if TYPE_CHECKING:  # only the type: no scenario or geometry code runs here
     from vimiqp.scenario import Scenario
 
 log = logging.getLogger(__name__)
+PoseLike = Sequence[float] | np.ndarray  # (x, y, theta), m and rad
 
 G = 9.81  # m/s^2, also the normalisation of traversal plans (which have no gravity)
 
@@ -128,16 +129,16 @@ def _rotation(theta: float) -> np.ndarray:
     return np.array([[c, -s], [s, c]])
 
 
-def _to_world(pose: Sequence[float], body: Any) -> np.ndarray:
+def _to_world(pose: PoseLike, body: Any) -> np.ndarray:
     """Body-frame point(s) (m) to world, for a pose (x, y, theta)."""
     return np.asarray(body, dtype=float) @ _rotation(pose[2]).T + np.array(pose[:2])
 
 
-def _to_body(pose: Sequence[float], world: Any) -> np.ndarray:
+def _to_body(pose: PoseLike, world: Any) -> np.ndarray:
     return (np.asarray(world, dtype=float) - np.array(pose[:2])) @ _rotation(pose[2])
 
 
-def _outline(plan: Plan, pose: Sequence[float]) -> Polygon:
+def _outline(plan: Plan, pose: PoseLike) -> Polygon:
     return Polygon(_to_world(pose, plan.object.vertices))
 
 
@@ -204,14 +205,9 @@ def _depth(shape: Polygon, free: BaseGeometry) -> float:
     return float(shapely.distance(free, shapely.points(candidates)).max())
 
 
-def _reach(plan: Plan) -> float:
-    """Largest distance (m) from the body origin to a vertex."""
-    return float(np.linalg.norm(np.asarray(plan.object.vertices), axis=1).max())
-
-
-def _radius(plan: Plan) -> float:
-    """Largest distance (m) from the centre of mass to a vertex."""
-    v = np.asarray(plan.object.vertices) - np.asarray(plan.object.com)
+def _reach(plan: Plan, centre: Sequence[float] = (0.0, 0.0)) -> float:
+    """Largest distance (m) from a body-frame ``centre`` (default the origin) to a vertex."""
+    v = np.asarray(plan.object.vertices) - np.asarray(centre)
     return float(np.linalg.norm(v, axis=1).max())
 
 
@@ -391,6 +387,7 @@ def _balance_checks(plan: Plan) -> list[Check]:
     accel = (c[2:] - 2 * c[1:-1] + c[:-2]) / dt**2
     alpha = (th[2:] - 2 * th[1:-1] + th[:-2]) / dt**2
     gravity = np.asarray(plan.gravity)
+    torque_scale = m * G * _reach(plan, plan.object.com)  # N m
     force: list[tuple[float, str]] = []
     torque: list[tuple[float, str]] = []
     for i, step in enumerate(steps):
@@ -399,7 +396,7 @@ def _balance_checks(plan: Plan) -> list[Check]:
         moment = sum(_cross(p - centre[i], f) for p, f in applied)
         residual = m * accel[i] - total - m * gravity
         force.append((float(np.linalg.norm(residual)) / (m * G), f"step {i}"))
-        torque.append((abs(inertia * alpha[i] - moment) / (m * G * _radius(plan)), f"step {i}"))
+        torque.append((abs(inertia * alpha[i] - moment) / torque_scale, f"step {i}"))
     expected = {"sagittal": (0.0, -G), "traversal": (0.0, 0.0)}.get(plan.plane)
     wrong = math.inf if expected is None else float(np.linalg.norm(gravity - expected))
     return [_worst("gravity of the plane", 5, GRAVITY_TOL, [(wrong, f"plane {plan.plane}")]),

@@ -11,6 +11,7 @@ import math
 from pathlib import Path
 
 import click
+from rich.console import Console
 from rich.table import Table
 
 from vimiqp.cli.common import EXIT_NO_PLAN, fail, reports_errors, setup_logging, stdout
@@ -37,7 +38,9 @@ def verify(plan_file: Path, scenario_file: Path | None, as_json: bool, verbose: 
     if as_json:
         click.echo(json.dumps(result.as_dict(), indent=1))
     else:
-        stdout.print(_table(result, str(plan_file)))
+        # piped output has no terminal width: keep each row on one line there
+        console = stdout if stdout.is_terminal else Console(width=120)
+        console.print(_table(result, str(plan_file)))
     if not result.passed:
         fail(f"{plan_file}: verification failed: {_failed_rules(result)}", EXIT_NO_PLAN)
 
@@ -45,7 +48,7 @@ def verify(plan_file: Path, scenario_file: Path | None, as_json: bool, verbose: 
 def _table(result: Verification, title: str) -> Table:
     table = Table(title=title)
     for column in ("check", "rule", "worst value", "threshold", "result", "where"):
-        table.add_column(column, justify="right" if column in ("rule",) else "left")
+        table.add_column(column, justify="right" if column == "rule" else "left")
     for c in result.checks:
         value = f"{c.value:.3g}" if math.isfinite(c.value) else "n/a"
         verdict = "pass" if c.passed else "[bold red]FAIL[/]"
