@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -181,3 +182,52 @@ def test_paper_scenarios_connect_start_and_goal(name):
     region_path = best_region_path(roadmap, values)
     assert region_path[0] == roadmap.start_region and region_path[-1] == roadmap.goal_region
     assert np.all(np.diff(values.node_value[list(region_path)]) < 0)
+
+
+SPLIT_BOX = """\
+name: split-box
+plane: sagittal
+object:
+  vertices: [[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]
+environment:
+  boundary: [[0, 0], [2, 0], [2, 1], [0, 1]]
+  obstacles: [[[0.95, 0], [1.05, 0], [1.05, 1], [0.95, 1]]]
+start: [0.5, 0.1, 0]
+goal: [1.5, 0.1, 0]
+"""
+
+
+def test_cli_reports_the_best_path_and_draws_it(tmp_path):
+    from click.testing import CliRunner
+
+    from vimiqp.cli.roadmap import roadmap
+
+    sc = tmp_path / "open.yaml"
+    sc.write_text(SPLIT_BOX.replace("split-box", "open-box").replace(
+        "  obstacles: [[[0.95, 0], [1.05, 0], [1.05, 1], [0.95, 1]]]\n", "").replace(
+        "goal: [1.5, 0.1, 0]", "goal: [1.5, 0.1, 90]"))
+    result = CliRunner().invoke(roadmap, [str(sc), "--json", "--out", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    summary = json.loads(result.output)
+    assert summary["reachable"] and summary["slices"] == 7
+    # one region per slice, all with one centre: turn 0 -> 90 deg through 4 slices
+    assert summary["path_regions"] == len(summary["best_region_path"]) == 4
+    assert summary["best_region_path_slices_deg"] == [0, 30, 60, 90]
+    assert summary["path_distance_m"] == pytest.approx(0.2 / math.sqrt(6) * math.pi / 2)
+    picture = tmp_path / "open-box" / "roadmap.png"
+    assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_cli_exits_1_when_the_goal_is_unreachable(tmp_path):
+    from click.testing import CliRunner
+
+    from vimiqp.cli.roadmap import roadmap
+
+    sc = tmp_path / "split.yaml"
+    sc.write_text(SPLIT_BOX)
+    result = CliRunner().invoke(roadmap, [str(sc), "--out", str(tmp_path)])
+    assert result.exit_code == 1
+    assert "no sequence of slices connects them" in result.output
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(SPLIT_BOX.replace("start: [0.5, 0.1, 0]", "start: [0.5, 0.05, 0]"))
+    assert CliRunner().invoke(roadmap, [str(bad), "--out", str(tmp_path)]).exit_code == 2
