@@ -181,3 +181,25 @@ def test_plan_of_another_scenario_fails_rule_0() -> None:
     match = check(verify_plan(plan, moved_goal), "matches scenario")
     assert not match.passed and match.where == "goal"
     assert match.value == pytest.approx(math.radians(1.0))
+
+
+def test_frames_rotate_counter_clockwise() -> None:
+    """Turned by +90 degrees, body facet 2 (top) faces world left and facet 0 world right."""
+    plan = sp.block_carried()
+    quarter = math.pi / 2
+
+    def turned(step):  # type: ignore[no-untyped-def]
+        left, right = step.fingers
+        return dataclasses.replace(step, pose=(*step.pose[:2], quarter),
+                                   fingers=(dataclasses.replace(left, facet=2),
+                                            dataclasses.replace(right, facet=0)))
+
+    steps = tuple(turned(s) for s in plan.steps)
+    good = dataclasses.replace(plan, steps=steps, start=steps[0].pose, goal=steps[-1].pose)
+    assert verify_plan(good).passed
+    # the mirror assignment (what a clockwise rotation would give) puts fingers on far facets
+    mirrored = tuple(dataclasses.replace(s, fingers=(
+        dataclasses.replace(s.fingers[0], facet=0), dataclasses.replace(s.fingers[1], facet=2)))
+        for s in steps)
+    on_facet = check(verify_plan(dataclasses.replace(good, steps=mirrored)), "finger on facet")
+    assert on_facet.value == pytest.approx(0.2)
