@@ -38,9 +38,13 @@ class PlannerOptions:
     p_edge: float = 0.375  # p2: sample on an edge; the rest on a vertex
     # --- contact optimisation ---
     slip_speed: float = 1e-3  # m/s below which a contact point counts as sticking
+    facet_margin: float = 0.05  # fingers stay this fraction of a facet away from its ends
+    finger_reach: float = 0.15  # metres beyond the object a free finger may wander
     weight_force: float = 1.0  # J: squared finger forces
     weight_acceleration: float = 1e-3  # J: squared finger accelerations
     weight_margin: float = 0.1  # J: friction-cone robustness margin beta (Fig. 6)
+    exact_polish: bool = True  # re-solve with contact points fixed so torques are exact
+    oa_iterations: int = 20  # outer-approximation rounds of the final (cost) solve
     incremental: bool = True  # solve only a window of recent steps plus the new motion
     window: int = 4  # steps of the accepted prefix left free in incremental mode
 

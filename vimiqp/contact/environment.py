@@ -1,0 +1,167 @@
+"""Environment contacts along a sampled trajectory (paper CT3, Sec. VI-B).
+
+Because the object trajectory is given, every environment contact point and its
+friction cone are known before the optimisation: object vertices lying on an
+environment edge, and protruding environment corners lying on an object facet.
+A contact whose point slips along the surface gets only the cone edge that
+opposes the slip (maximum dissipation); a sticking one gets the whole cone.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from vimiqp.contact.kinematics import backward_velocity, body_points_world
+from vimiqp.geometry.polygons import rotation, signed_area
+from vimiqp.scenario import Scenario
+
+
+@dataclass(frozen=True)
+class EnvContact:
+    """One environment contact at one step: world point (m), unit normal into the object,
+    and the rays (unit-normal + mu * tangent combinations) spanning the allowed forces."""
+
+    step: int
+    point: tuple[float, float]
+    normal: tuple[float, float]
+    rays: tuple[tuple[float, float], ...]
+    sliding: bool
+
+
+@dataclass(frozen=True)
+class GroundContact:
+    """Table friction at an object vertex (traversal plane) at one step.
+
+    ``fixed_force`` is set when the vertex slides: the force is then known exactly
+    (magnitude mu_g m g / n against the velocity); otherwise the force is free with
+    norm at most ``bound`` (N)."""
+
+    step: int
+    point: tuple[float, float]
+    bound: float
+    fixed_force: tuple[float, float] | None
+
+
+def environment_edges(scenario: Scenario) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """(a, b, normal into free space) of every edge of the boundary and the obstacles."""
+    edges = []
+    loops = [(scenario.environment.boundary, 1.0)]
+    loops += [(obs, -1.0) for obs in scenario.environment.obstacles]
+    for loop, side in loops:
+        pts = np.asarray(loop, dtype=float)
+        if signed_area(loop) < 0:
+            pts = pts[::-1]
+        for i in range(len(pts)):
+            a, b = pts[i], pts[(i + 1) % len(pts)]
+            d = (b - a) / np.linalg.norm(b - a)
+            edges.append((a, b, side * np.array([-d[1], d[0]])))
+    return edges
+
+
+def protruding_corners(scenario: Scenario) -> list[np.ndarray]:
+    """Environment corners that poke into the free space (reflex corners of the free space)."""
+    corners = []
+    loops = [(scenario.environment.boundary, 1.0)]
+    loops += [(obs, -1.0) for obs in scenario.environment.obstacles]
+    for loop, side in loops:
+        pts = np.asarray(loop, dtype=float)
+        if signed_area(loop) < 0:
+            pts = pts[::-1]
+        n = len(pts)
+        for i in range(n):
+            prev, cur, nxt = pts[i - 1], pts[i], pts[(i + 1) % n]
+            turn = np.cross(cur - prev, nxt - cur)
+            # A right turn of the CCW free-space boundary is a corner of solid material.
+            if side * turn < -1e-12:
+                corners.append(cur)
+    return corners
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
+    """Distance from p to segment ab and the parameter of the closest point."""
+    ab = b - a
+    s = float(np.clip(np.dot(p - a, ab) / np.dot(ab, ab), 0.0, 1.0))
+    return float(np.linalg.norm(p - (a + s * ab))), s
+
+
+def _cone_rays(normal: np.ndarray, slip: np.ndarray, mu: float, slip_speed: float):
+    tangent = np.array([normal[1], -normal[0]])
+    v_t = float(np.dot(slip, tangent))
+    if abs(v_t) > slip_speed:
+        # Max dissipation: friction opposes the slip, at the edge of the cone.
+        ray = normal - mu * np.sign(v_t) * tangent
+        return (tuple(ray),), True
+    return (tuple(normal + mu * tangent), tuple(normal - mu * tangent)), False
+
+
+def detect_contacts(scenario: Scenario, poses: np.ndarray, tolerance: float,
+                    slip_speed: float) -> tuple[EnvContact, ...]:
+    """All environment contacts along the trajectory (poses: T x 3, world frame)."""
+    dt = scenario.planner.dt
+    mu = scenario.friction.environment
+    body = np.asarray(scenario.object.vertices, dtype=float)
+    world = body_points_world(body, poses)
+    vel = np.stack([backward_velocity(world[:, v], dt) for v in range(len(body))], axis=1)
+    contacts: list[EnvContact] = []
+    edges = environment_edges(scenario)
+    corners = protruding_corners(scenario)
+    for t in range(len(poses)):
+        for v in range(len(body)):
+            for a, b, normal in edges:
+                dist, _ = _segment_distance(world[t, v], a, b)
+                if dist <= tolerance:
+                    rays, sliding = _cone_rays(normal, vel[t, v], mu, slip_speed)
+                    contacts.append(EnvContact(t, tuple(world[t, v]), tuple(normal), rays, sliding))
+        contacts += _corner_contacts(t, world[t], poses, corners, tolerance, mu, slip_speed, dt)
+    return tuple(contacts)
+
+
+def _corner_contacts(t: int, verts: np.ndarray, poses: np.ndarray, corners: list[np.ndarray],
+                     tolerance: float, mu: float, slip_speed: float, dt: float) -> list[EnvContact]:
+    out = []
+    n = len(verts)
+    for corner in corners:
+        if np.min(np.linalg.norm(verts - corner, axis=1)) <= tolerance:
+            continue  # a vertex-on-edge contact already covers this point
+        for k in range(n):
+            a, b = verts[k], verts[(k + 1) % n]
+            dist, _ = _segment_distance(corner, a, b)
+            if dist > tolerance:
+                continue
+            d = (b - a) / np.linalg.norm(b - a)
+            normal = np.array([-d[1], d[0]])  # inward normal of a CCW facet
+            slip = _material_velocity(corner, poses, t, dt)
+            rays, sliding = _cone_rays(normal, slip, mu, slip_speed)
+            out.append(EnvContact(t, tuple(corner), tuple(normal), rays, sliding))
+    return out
+
+
+def _material_velocity(point: np.ndarray, poses: np.ndarray, t: int, dt: float) -> np.ndarray:
+    """Velocity of the object's material point that sits at ``point`` at step t."""
+    if t == 0:
+        return np.zeros(2)
+    x, y, th = poses[t]
+    body = rotation(th).T @ (point - (x, y))
+    xp, yp, thp = poses[t - 1]
+    before = np.array([xp, yp]) + rotation(thp) @ body
+    return (point - before) / dt
+
+
+def ground_contacts(scenario: Scenario, poses: np.ndarray, slip_speed: float,
+                    gravity: float = 9.81) -> tuple[GroundContact, ...]:
+    """Table friction at every object vertex (traversal plane only; Sec. VI-B)."""
+    if scenario.plane != "traversal":
+        return ()
+    body = np.asarray(scenario.object.vertices, dtype=float)
+    bound = scenario.friction.ground * scenario.object.mass * gravity / len(body)
+    world = body_points_world(body, poses)
+    out = []
+    for v in range(len(body)):
+        vel = backward_velocity(world[:, v], scenario.planner.dt)
+        for t in range(len(poses)):
+            speed = float(np.linalg.norm(vel[t]))
+            fixed = tuple(-bound * vel[t] / speed) if speed > slip_speed else None
+            out.append(GroundContact(t, tuple(world[t, v]), bound, fixed))
+    return tuple(out)

@@ -1,0 +1,365 @@
+"""Pyomo model of the contact-trajectory optimisation (paper Sec. IV-C).
+
+One builder per constraint family, each headed by the paper's equation. The model
+is only built here: solving lives in ``vimiqp.solver`` and decoding in
+``vimiqp.contact.decode``.
+
+A finger's contact point on facet f is a_f + s (b_f - a_f) with s in [0, 1]; its
+force is fn * n_f + ft * t_f in facet coordinates. Its torque about the centre of
+mass c is then (a_f - c) x force + |b_f - a_f| * s * fn: linear but for the single
+product s * g, with g = sum_f |b_f - a_f| fn_f, which a piecewise McCormick envelope
+replaces (CT2).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pyomo.environ as pyo
+
+from vimiqp.contact.freespace import HalfPlanes
+from vimiqp.contact.problem import CtoProblem
+
+
+def build_model(problem: CtoProblem) -> pyo.ConcreteModel:
+    """The full mixed-integer model of ``problem`` (feasibility, or with the cost J)."""
+    m = pyo.ConcreteModel(name="cto")
+    add_finger_variables(m, problem)
+    add_finger_contact(m, problem)
+    add_sticking(m, problem)
+    add_free_space(m, problem)
+    add_environment_forces(m, problem)
+    add_envelope(m, problem)
+    add_dynamics(m, problem)
+    add_symmetry_breaking(m, problem)
+    if problem.with_cost:
+        add_cost(m, problem)
+    else:
+        m.objective = pyo.Objective(expr=0.0)
+    return m
+
+
+def add_finger_variables(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
+    """Finger positions p, facet forces (fn, ft), facet binaries T and contact point s."""
+    xmin, ymin, xmax, ymax = P.bounds
+    m.C = pyo.Set(initialize=range(P.fingers))
+    m.F = pyo.Set(initialize=P.facets)
+    m.S = pyo.Set(initialize=P.steps)
+    m.px = pyo.Var(m.C, m.S, bounds=(xmin, xmax))
+    m.py = pyo.Var(m.C, m.S, bounds=(ymin, ymax))
+    fn_max, mu = P.max_normal_force, P.mu_finger
+    m.fn = pyo.Var(m.C, m.F, m.S, bounds=(0.0, fn_max))
+    m.ft = pyo.Var(m.C, m.F, m.S, bounds=(-mu * fn_max, mu * fn_max))
+    m.T = pyo.Var(m.C, m.F, m.S, domain=pyo.Binary)
+    margin = P.options.facet_margin
+    m.s = pyo.Var(m.C, m.S, bounds=(margin, 1.0 - margin))
+    m.contact = pyo.Expression(m.C, m.S, rule=lambda m, c, t: sum(m.T[c, f, t] for f in m.F))
+
+
+def add_finger_contact(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
+    """CT5-CT6: one facet at most; on it the finger lies on the facet and pushes inside
+    the friction cone; off contact the force is zero."""
+    xmin, ymin, xmax, ymax = P.bounds
+    mu, fn_max = P.mu_finger, P.max_normal_force
+    m.one_facet = pyo.Constraint(m.C, m.S, rule=lambda m, c, t: m.contact[c, t] <= 1)
+    # CT6: fn <= fn_max * T switches the force off; the cone bounds ft by fn.
+    m.force_switch = pyo.Constraint(
+        m.C, m.F, m.S, rule=lambda m, c, f, t: m.fn[c, f, t] <= fn_max * m.T[c, f, t])
+    m.cone_hi = pyo.Constraint(
+        m.C, m.F, m.S, rule=lambda m, c, f, t: m.ft[c, f, t] <= mu * m.fn[c, f, t])
+    m.cone_lo = pyo.Constraint(
+        m.C, m.F, m.S, rule=lambda m, c, f, t: -mu * m.fn[c, f, t] <= m.ft[c, f, t])
+    m.on_facet = pyo.ConstraintList()
+    for c in m.C:
+        for t in m.S:
+            for f in m.F:
+                a, b = P.facet_a[t, f], P.facet_b[t, f]
+                for var, k, lo, hi in ((m.px, 0, xmin, xmax), (m.py, 1, ymin, ymax)):
+                    big = max(hi - min(a[k], b[k]), max(a[k], b[k]) - lo)
+                    gap = var[c, t] - a[k] - m.s[c, t] * (b[k] - a[k])
+                    m.on_facet.add(gap <= big * (1 - m.T[c, f, t]))
+                    m.on_facet.add(-gap <= big * (1 - m.T[c, f, t]))
+
+
+def add_sticking(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
+    """Alternating sticking (Sec. III-B.4): a finger in contact at t and t+1 keeps its
+    facet and its body-frame point; to move it must leave contact for a step."""
+    m.stick = pyo.ConstraintList()
+    steps = list(m.S)
+    for c in m.C:
+        for t, u in zip(steps, steps[1:], strict=False):
+            both = 2 - m.contact[c, t] - m.contact[c, u]
+            m.stick.add(m.s[c, u] - m.s[c, t] <= both)
+            m.stick.add(m.s[c, t] - m.s[c, u] <= both)
+            for f in m.F:
+                m.stick.add(m.T[c, f, u] >= m.T[c, f, t] + m.contact[c, u] - 1)
+        if P.boundary is not None and P.boundary.facet[c] is not None:
+            t0, f0 = steps[0], P.boundary.facet[c]
+            s0 = P.boundary.s[c]
+            for f in m.F:
+                if f != f0:
+                    m.stick.add(m.T[c, f, t0] == 0)
+            m.stick.add(m.s[c, t0] - s0 <= 1 - m.contact[c, t0])
+            m.stick.add(s0 - m.s[c, t0] <= 1 - m.contact[c, t0])
+
+
+def add_free_space(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
+    """CT4: H(c, r, t) = 1 => p_c(t) and p_c(t+1) in region r (big-M from real bounds).
+
+    World pieces keep a finger's move between steps inside one convex piece of the
+    environment's free space; object pieces keep it outside the moving object."""
+    def world(j: int, t: int) -> HalfPlanes:
+        return P.world_pieces[j]
+
+    _add_piece_family(m, P, "world", len(P.world_pieces), world)
+    _add_piece_family(m, P, "object", len(P.object_pieces), P.object_piece_at)
+
+
+def _add_piece_family(m: pyo.ConcreteModel, P: CtoProblem, name: str, count: int,  # noqa: N803
+                      piece_at) -> None:  # type: ignore[no-untyped-def]
+    steps = list(m.S)
+    moves = [(t, t + 1) for t in steps]  # the move ending at T-1 has no successor
+    if P.boundary is not None:
+        moves.insert(0, (steps[0] - 1, steps[0]))
+    last = len(P.poses) - 1
+    cons = pyo.ConstraintList()
+    setattr(m, f"{name}_cons", cons)
+    if count == 1:
+        for c in m.C:
+            for t in steps:
+                _inside(cons, m, P, c, t, piece_at(0, t), None)
+        return
+    H = pyo.Var(m.C, range(count), range(len(moves)), domain=pyo.Binary)  # noqa: N806
+    setattr(m, f"{name}_H", H)
+    for c in m.C:
+        for i, (t, u) in enumerate(moves):
+            allowed = range(count)
+            if t < steps[0]:
+                p0 = P.boundary.positions[c]  # type: ignore[union-attr]
+                allowed = [j for j in range(count) if _contains(piece_at(j, t), p0)]
+            for j in range(count):
+                if j not in allowed:
+                    H[c, j, i].fix(0)
+                    continue
+                if t >= steps[0]:
+                    _inside(cons, m, P, c, t, piece_at(j, t), H[c, j, i])
+                if u <= last:
+                    _inside(cons, m, P, c, u, piece_at(j, u), H[c, j, i])
+            cons.add(sum(H[c, j, i] for j in range(count)) == 1)
+
+
+def _contains(hp: HalfPlanes, point: np.ndarray, tol: float = 1e-6) -> bool:
+    return bool(np.all(hp.A @ point - hp.b <= tol))
+
+
+def _inside(cons, m, P, c, t, hp: HalfPlanes, switch) -> None:  # type: ignore[no-untyped-def]
+    """A p <= b, relaxed by the smallest big-M that frees it anywhere in the bounds."""
+    xmin, ymin, xmax, ymax = P.bounds
+    corners = np.array([[xmin, ymin], [xmin, ymax], [xmax, ymin], [xmax, ymax]])
+    for row, rhs in zip(hp.A, hp.b, strict=True):
+        lhs = row[0] * m.px[c, t] + row[1] * m.py[c, t]
+        if switch is None:
+            cons.add(lhs <= rhs)
+            continue
+        big = float(np.max(corners @ row) - rhs)
+        if big > 0:
+            cons.add(lhs <= rhs + big * (1 - switch))
+
+
+def add_environment_forces(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
+    """CT3: each environment contact pushes inside its known cone (or along the single
+    edge opposing its slip); traversal ground friction is fixed or bounded."""
+    m.E = pyo.Set(initialize=range(len(P.env_contacts)))
+    m.u = pyo.Var(m.E, [0, 1], domain=pyo.NonNegativeReals)
+    for e, contact in enumerate(P.env_contacts):
+        if len(contact.rays) == 1:
+            m.u[e, 1].fix(0)
+    free = [g for g, gc in enumerate(P.ground) if gc.fixed_force is None]
+    m.G = pyo.Set(initialize=free)
+    m.gx = pyo.Var(m.G, bounds=lambda m, g: (-P.ground[g].bound, P.ground[g].bound))
+    m.gy = pyo.Var(m.G, bounds=lambda m, g: (-P.ground[g].bound, P.ground[g].bound))
+    m.ground_disc = pyo.ConstraintList()
+    # A regular octagon inscribed in the circle of radius `bound`.
+    h = np.cos(np.pi / 8)
+    for g in m.G:
+        for k in range(8):
+            d = (np.cos(k * np.pi / 4), np.sin(k * np.pi / 4))
+            m.ground_disc.add(d[0] * m.gx[g] + d[1] * m.gy[g] <= h * P.ground[g].bound)
+
+
+def add_envelope(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
+    """Piecewise McCormick envelope of w = s * g (CT2, [18]), locally ideal form: one
+    binary per piece of s, chosen only while in contact and kept across a sticking episode."""
+    K = P.options.mccormick_segments  # noqa: N806
+    lo, hi = P.options.facet_margin, 1.0 - P.options.facet_margin
+    edges = np.linspace(lo, hi, K + 1)
+    g_max = float(np.max(P.facet_length)) * P.max_normal_force
+    m.K = pyo.Set(initialize=range(K))
+    m.y = pyo.Var(m.C, m.S, m.K, domain=pyo.Binary)
+    m.sk = pyo.Var(m.C, m.S, m.K, bounds=(0.0, hi))
+    m.gk = pyo.Var(m.C, m.S, m.K, bounds=(0.0, g_max))
+    m.wk = pyo.Var(m.C, m.S, m.K, bounds=(0.0, g_max * hi))
+    m.env = pyo.ConstraintList()
+    for c in m.C:
+        for t in m.S:
+            m.env.add(sum(m.y[c, t, k] for k in m.K) == m.contact[c, t])
+            m.env.add(sum(m.sk[c, t, k] for k in m.K) == m.s[c, t] - lo * (1 - m.contact[c, t]))
+            g = sum(float(P.facet_length[f]) * m.fn[c, f, t] for f in m.F)
+            m.env.add(sum(m.gk[c, t, k] for k in m.K) == g)
+            for k in m.K:
+                _mccormick_piece(m, c, t, k, edges[k], edges[k + 1], g_max)
+    _tie_pieces(m, P, edges)
+
+
+def _mccormick_piece(m, c, t, k, lo: float, hi: float, g_max: float) -> None:  # type: ignore[no-untyped-def]
+    y, s, g, w = m.y[c, t, k], m.sk[c, t, k], m.gk[c, t, k], m.wk[c, t, k]
+    m.env.add(s >= lo * y)
+    m.env.add(s <= hi * y)
+    m.env.add(g <= g_max * y)
+    m.env.add(w >= lo * g)
+    m.env.add(w >= hi * g + g_max * s - hi * g_max * y)
+    m.env.add(w <= hi * g)
+    m.env.add(w <= lo * g + g_max * s - lo * g_max * y)
+
+
+def _tie_pieces(m: pyo.ConcreteModel, P: CtoProblem, edges: np.ndarray) -> None:  # noqa: N803
+    """While sticking, s does not move, so neither does its piece (removes symmetry)."""
+    steps = list(m.S)
+    for c in m.C:
+        for t, u in zip(steps, steps[1:], strict=False):
+            for k in m.K:
+                m.env.add(m.y[c, u, k] >= m.y[c, t, k] + m.contact[c, u] - 1)
+        if P.boundary is not None and P.boundary.facet[c] is not None:
+            k0 = int(np.clip(np.searchsorted(edges, P.boundary.s[c]) - 1, 0, len(edges) - 2))
+            m.env.add(m.y[c, steps[0], k0] >= m.contact[c, steps[0]])
+
+
+def add_dynamics(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
+    """CT1-CT2: quasi-dynamic force and torque balance about the centre of mass."""
+    m.lx = pyo.Expression(m.C, m.S, rule=lambda m, c, t: sum(
+        m.fn[c, f, t] * P.facet_normal[t, f, 0] + m.ft[c, f, t] * P.facet_tangent[t, f, 0]
+        for f in m.F))
+    m.ly = pyo.Expression(m.C, m.S, rule=lambda m, c, t: sum(
+        m.fn[c, f, t] * P.facet_normal[t, f, 1] + m.ft[c, f, t] * P.facet_tangent[t, f, 1]
+        for f in m.F))
+    env_by_step: dict[int, list[int]] = {t: [] for t in m.S}
+    for e, contact in enumerate(P.env_contacts):
+        if contact.step in env_by_step:
+            env_by_step[contact.step].append(e)
+    ground_by_step: dict[int, list[int]] = {t: [] for t in m.S}
+    for g, gc in enumerate(P.ground):
+        if gc.step in ground_by_step:
+            ground_by_step[gc.step].append(g)
+    m.force_x = pyo.Constraint(m.S, rule=lambda m, t: _force(m, P, t, 0, env_by_step[t],
+                                                             ground_by_step[t]))
+    m.force_y = pyo.Constraint(m.S, rule=lambda m, t: _force(m, P, t, 1, env_by_step[t],
+                                                             ground_by_step[t]))
+    m.torque = pyo.Constraint(m.S, rule=lambda m, t: _torque(m, P, t, env_by_step[t],
+                                                             ground_by_step[t]))
+
+
+def _env_force(m, P: CtoProblem, e: int, k: int):  # type: ignore[no-untyped-def]  # noqa: N803
+    rays = P.env_contacts[e].rays
+    return sum(m.u[e, r] * rays[r][k] for r in range(len(rays)))
+
+
+def _ground_force(m, P: CtoProblem, g: int, k: int):  # type: ignore[no-untyped-def]  # noqa: N803
+    fixed = P.ground[g].fixed_force
+    if fixed is not None:
+        return fixed[k]
+    return m.gx[g] if k == 0 else m.gy[g]
+
+
+def _force(m, P: CtoProblem, t: int, k: int, envs, grounds):  # type: ignore[no-untyped-def]  # noqa: N803
+    finger = sum((m.lx if k == 0 else m.ly)[c, t] for c in m.C)
+    env = sum(_env_force(m, P, e, k) for e in envs)
+    ground = sum(_ground_force(m, P, g, k) for g in grounds)
+    inertial = P.mass * (P.acceleration[t, k] - P.gravity[k])
+    return finger + env + ground == inertial
+
+
+def _torque(m, P: CtoProblem, t: int, envs, grounds):  # type: ignore[no-untyped-def]  # noqa: N803
+    com = P.com[t]
+    total = 0
+    for c in m.C:
+        for f in m.F:
+            arm = P.facet_a[t, f] - com
+            n, tan = P.facet_normal[t, f], P.facet_tangent[t, f]
+            total += _cross(arm, n) * m.fn[c, f, t] + _cross(arm, tan) * m.ft[c, f, t]
+        total += sum(m.wk[c, t, k] for k in m.K)
+    for e in envs:
+        arm = np.asarray(P.env_contacts[e].point) - com
+        total += arm[0] * _env_force(m, P, e, 1) - arm[1] * _env_force(m, P, e, 0)
+    for g in grounds:
+        arm = np.asarray(P.ground[g].point) - com
+        total += arm[0] * _ground_force(m, P, g, 1) - arm[1] * _ground_force(m, P, g, 0)
+    return total == P.inertia * float(P.angular_acceleration[t])
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> float:
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
+def add_symmetry_breaking(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
+    """Identical fingers are interchangeable: order them by their first facet index
+    (no contact counts as facet F), so the solver does not explore mirrored schedules."""
+    if P.fingers < 2 or P.boundary is not None:
+        return
+    t0 = P.first_step
+    nf = len(P.facet_length)
+
+    def rank(c: int):  # type: ignore[no-untyped-def]
+        return sum(f * m.T[c, f, t0] for f in m.F) + nf * (1 - m.contact[c, t0])
+
+    m.symmetry = pyo.Constraint(range(P.fingers - 1), rule=lambda m, c: rank(c) <= rank(c + 1))
+
+
+def add_cost(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
+    """The final call's J (Sec. IV-C): squared finger forces and accelerations minus the
+    friction-cone robustness margin beta (Fig. 6). Squares enter through epigraph
+    variables eta >= x^2 so that an outer-approximation loop can add tangent cuts."""
+    o = P.options
+    mu = P.mu_finger
+    m.beta = pyo.Var(m.C, m.S, bounds=(0.0, P.max_normal_force))
+    m.margin = pyo.ConstraintList()
+    scale = 1.0 / np.sqrt(1 + mu * mu)  # distance to the cone's edge per unit of slack
+    for c in m.C:
+        for t in m.S:
+            m.margin.add(m.beta[c, t] <= scale * sum(mu * m.fn[c, f, t] - m.ft[c, f, t] for f in m.F))
+            m.margin.add(m.beta[c, t] <= scale * sum(mu * m.fn[c, f, t] + m.ft[c, f, t] for f in m.F))
+    terms = _square_terms(m, P)
+    m.Q = pyo.Set(initialize=range(len(terms)))
+    m.q = pyo.Var(m.Q)
+    m.eta = pyo.Var(m.Q, domain=pyo.NonNegativeReals)
+    m.q_def = pyo.Constraint(m.Q, rule=lambda m, i: m.q[i] == terms[i][1])
+    m.q_weight = {i: terms[i][0] for i in range(len(terms))}
+    m.cuts = pyo.ConstraintList()
+    margin = o.weight_margin * sum(m.beta[c, t] for c in m.C for t in m.S)
+    m.objective = pyo.Objective(expr=sum(m.q_weight[i] * m.eta[i] for i in m.Q) - margin)
+    m.margin_term = pyo.Expression(expr=margin)
+
+
+def _square_terms(m: pyo.ConcreteModel, P: CtoProblem) -> list[tuple[float, object]]:  # noqa: N803
+    """(weight, linear expression) pairs whose weighted squares make up J."""
+    o = P.options
+    terms: list[tuple[float, object]] = []
+    for c in m.C:
+        for t in m.S:
+            terms.append((o.weight_force, m.lx[c, t]))
+            terms.append((o.weight_force, m.ly[c, t]))
+            back = [_position(m, P, c, t - k) for k in (1, 2)]
+            if any(b is None for b in back):
+                continue
+            for axis in (0, 1):
+                acc = (_position(m, P, c, t)[axis] - 2 * back[0][axis]  # type: ignore[index]
+                       + back[1][axis]) / P.dt**2  # type: ignore[index]
+                terms.append((o.weight_acceleration, acc))
+    return terms
+
+
+def _position(m, P: CtoProblem, c: int, t: int):  # type: ignore[no-untyped-def]  # noqa: N803
+    if t >= P.first_step:
+        return (m.px[c, t], m.py[c, t])
+    if P.boundary is None or t < P.first_step - 2:
+        return None
+    pts = P.boundary.positions if t == P.first_step - 1 else P.boundary.positions_before
+    return (float(pts[c][0]), float(pts[c][1]))

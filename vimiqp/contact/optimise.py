@@ -1,0 +1,223 @@
+"""Solve a CTO problem: build, solve (feasibility, or the cost J by outer approximation),
+polish to exact torques, decode.
+
+HiGHS solves MILPs and convex QPs but not MIQPs, so the final call's convex MIQP is
+solved by outer approximation: a MILP master whose squares are epigraph variables
+bounded below by tangent cuts gives a lower bound; with its binaries fixed, a convex
+QP gives an upper bound; cuts at both points are added and the loop repeats until the
+relative gap is at most ``options.mip_gap``.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field, replace
+from typing import Literal
+
+import numpy as np
+import pyomo.environ as pyo
+
+from vimiqp.contact.decode import ContactSolution, decode, residuals
+from vimiqp.contact.model import build_model
+from vimiqp.contact.problem import CtoProblem
+from vimiqp.solver import SolveOutcome, SolverSession, model_size
+
+log = logging.getLogger(__name__)
+
+CtoStatus = Literal["feasible", "infeasible", "time_limit"]
+
+
+@dataclass(frozen=True)
+class CtoResult:
+    """Outcome of one contact optimisation. Times in seconds, residuals in N and N m."""
+
+    status: CtoStatus
+    solution: ContactSolution | None
+    objective: float | None = None
+    lower_bound: float | None = None
+    gap: float | None = None
+    build_time: float = 0.0
+    solve_time: float = 0.0
+    size: dict[str, int] = field(default_factory=dict)
+    envelope_torque_residual: float | None = None  # before the exact polish
+    torque_residual: float | None = None
+    force_residual: float | None = None
+    polished: bool = False
+
+
+def solve_cto(problem: CtoProblem, time_limit: float, solver: str = "highs") -> CtoResult:
+    """Solve ``problem`` within ``time_limit`` seconds.
+
+    With ``exact_polish`` (the default) the model is first solved with a one-piece
+    envelope: a relaxation of every finer envelope, so its infeasibility proves the
+    paper's model infeasible too. Its contact schedule is then polished to exact
+    torques; only if that fails is the ``mccormick_segments``-piece model solved.
+    """
+    deadline = time.perf_counter() + time_limit
+    if problem.options.exact_polish and problem.options.mccormick_segments > 1:
+        coarse = replace(problem, options=problem.options.with_overrides(mccormick_segments=1))
+        result = _solve_once(coarse, deadline, solver)
+        if result.status == "infeasible" or result.polished:
+            return result
+        if time.perf_counter() >= deadline:
+            return result if result.status == "feasible" else replace(result, status="time_limit")
+    return _solve_once(problem, deadline, solver)
+
+
+def _solve_once(problem: CtoProblem, deadline: float, solver: str) -> CtoResult:
+    start = time.perf_counter()
+    m = build_model(problem)
+    build_time = time.perf_counter() - start
+    size = model_size(m)
+    session = SolverSession(m, solver)
+    if problem.with_cost:
+        outcome, bound = _outer_approximation(m, problem, session, deadline)
+    else:
+        outcome = session.solve(deadline - time.perf_counter(), rel_gap=1.0)
+        bound = 0.0 if outcome.has_solution else None
+    solve_time = time.perf_counter() - start - build_time
+    base = dict(build_time=build_time, size=size)
+    if not outcome.has_solution:
+        status: CtoStatus = "infeasible" if outcome.status == "infeasible" else "time_limit"
+        return CtoResult(status, None, solve_time=solve_time, **base)  # type: ignore[arg-type]
+    envelope = residuals(problem, decode(m, problem))[1]
+    polished = problem.options.exact_polish and _polish(m, problem, session, deadline)
+    sol = decode(m, problem)
+    force_res, torque_res = residuals(problem, sol)
+    objective = _cost_value(m, problem) if problem.with_cost else 0.0
+    gap = _relative_gap(objective, bound)
+    return CtoResult("feasible", sol, objective, bound, gap,
+                     solve_time=time.perf_counter() - start - build_time,
+                     envelope_torque_residual=envelope, torque_residual=torque_res,
+                     force_residual=force_res, polished=polished, **base)  # type: ignore[arg-type]
+
+
+def _relative_gap(objective: float | None, bound: float | None) -> float | None:
+    if objective is None or bound is None:
+        return None
+    return max(objective - bound, 0.0) / max(abs(objective), 1e-6)
+
+
+def _binaries(m: pyo.ConcreteModel) -> list[pyo.Var]:
+    return [v for v in m.component_data_objects(pyo.Var) if v.is_binary() and not v.fixed]
+
+
+def _fix(variables: list[pyo.Var], integral: bool) -> None:
+    for v in variables:
+        value = pyo.value(v)
+        v.domain = pyo.Reals if integral else v.domain
+        v.fix(round(value) if integral else value)
+
+
+def _unfix(variables: list[pyo.Var], integral: bool) -> None:
+    for v in variables:
+        v.unfix()
+        if integral:
+            v.domain = pyo.Binary
+
+
+def _polish(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+            deadline: float) -> bool:
+    """Replace the envelope by the exact product w = s * g: first with the contact points
+    fixed (then torques are linear in the forces), else with the normal forces fixed."""
+    binaries = _binaries(m)
+    _fix(binaries, integral=True)
+    ok = False
+    for fixed_name in ("s", "fn"):
+        fixed = list(getattr(m, fixed_name).values())
+        _fix(fixed, integral=False)
+        m.exact = pyo.ConstraintList()
+        for c in m.C:
+            for t in m.S:
+                g = sum(float(P.facet_length[f]) * m.fn[c, f, t] for f in m.F)
+                m.exact.add(sum(m.wk[c, t, k] for k in m.K) == m.s[c, t] * g)
+        if P.with_cost:
+            _set_quadratic_objective(m, P)
+        outcome = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
+        _unfix(fixed, integral=False)
+        m.del_component(m.exact)
+        if outcome.has_solution:
+            ok = True
+            break
+    if P.with_cost:
+        _restore_linear_objective(m)
+    _unfix(binaries, integral=True)
+    return ok
+
+
+def _set_quadratic_objective(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
+    m.objective.deactivate()
+    if hasattr(m, "qp_objective"):
+        m.del_component(m.qp_objective)
+    m.qp_objective = pyo.Objective(expr=sum(m.q_weight[i] * m.q[i] ** 2 for i in m.Q)
+                                   - m.margin_term)
+
+
+def _restore_linear_objective(m: pyo.ConcreteModel) -> None:
+    if hasattr(m, "qp_objective"):
+        m.del_component(m.qp_objective)
+    m.objective.activate()
+
+
+def _cost_value(m: pyo.ConcreteModel, P: CtoProblem) -> float:  # noqa: N803
+    """J evaluated exactly (true squares) at the loaded solution."""
+    return float(sum(m.q_weight[i] * pyo.value(m.q[i]) ** 2 for i in m.Q)
+                 - pyo.value(m.margin_term))
+
+
+def _add_cuts(m: pyo.ConcreteModel, points: np.ndarray) -> None:
+    """Tangent cuts eta_i >= 2 a x_i - a^2 of the squares at the points a."""
+    for i, a in enumerate(points):
+        if abs(a) > 1e-9:
+            m.cuts.add(m.eta[i] >= 2 * a * m.q[i] - a * a)
+
+
+def _outer_approximation(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+                         deadline: float) -> tuple[SolveOutcome, float | None]:
+    """Convex MIQP by outer approximation; returns the best outcome and the lower bound.
+
+    The best (upper-bound) solution is left loaded in the model."""
+    scale = np.array([1.0 if m.q_weight[i] == P.options.weight_force else 10.0 for i in m.Q])
+    for sign in (-1.0, 1.0):
+        _add_cuts(m, sign * scale)
+    best_value, best_values, bound = np.inf, None, None
+    last: SolveOutcome | None = None
+    binaries = _binaries(m)
+    for _ in range(P.options.oa_iterations):
+        master = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-5)
+        if not master.has_solution:
+            last = master if last is None else last
+            break
+        if master.status == "optimal" and master.bound is not None:
+            bound = master.bound if bound is None else max(bound, master.bound)
+        _add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
+        _fix(binaries, integral=True)
+        _set_quadratic_objective(m, P)
+        upper = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
+        if upper.has_solution:
+            value = _cost_value(m, P)
+            _add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
+            if value < best_value:
+                best_value = value
+                best_values = _snapshot(m)
+        _restore_linear_objective(m)
+        _unfix(binaries, integral=True)
+        last = upper
+        gap = _relative_gap(best_value, bound) if np.isfinite(best_value) else None
+        if gap is not None and gap <= P.options.mip_gap or time.perf_counter() >= deadline:
+            break
+    if best_values is None:
+        return (last or SolveOutcome("time_limit", None, None, 0.0)), None
+    _restore(m, best_values)
+    return SolveOutcome("feasible", best_value, bound, 0.0), bound
+
+
+def _snapshot(m: pyo.ConcreteModel) -> dict[int, float | None]:
+    return {id(v): v.value for v in m.component_data_objects(pyo.Var)}
+
+
+def _restore(m: pyo.ConcreteModel, values: dict[int, float | None]) -> None:
+    for v in m.component_data_objects(pyo.Var):
+        if id(v) in values and not v.fixed:
+            v.set_value(values[id(v)], skip_validation=True)

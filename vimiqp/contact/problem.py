@@ -1,0 +1,114 @@
+"""The data of one contact-trajectory optimisation (CTO, paper Sec. IV-C).
+
+Everything that the sampled object trajectory fixes is computed here, before any
+model is built: kinematics, facet geometry at every step, environment contacts and
+their cones, and the finger's free-space pieces. The model builders only read it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from vimiqp.contact.environment import EnvContact, GroundContact, detect_contacts, ground_contacts
+from vimiqp.contact.freespace import HalfPlanes, object_pieces, workspace_box, world_pieces
+from vimiqp.contact.kinematics import body_points_world, object_kinematics
+from vimiqp.geometry.polygons import rotation
+from vimiqp.options import PlannerOptions
+from vimiqp.scenario import Scenario
+
+
+@dataclass(frozen=True)
+class FingerBoundary:
+    """Fingers at the two steps before the optimised window (incremental solves).
+
+    ``positions`` (C x 2, m) at step t0-1, ``positions_before`` at t0-2; ``facet`` and
+    ``s`` (position along the facet, 0..1) of each finger at t0-1, None if not in contact.
+    """
+
+    positions: np.ndarray
+    positions_before: np.ndarray
+    facet: tuple[int | None, ...]
+    s: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class CtoProblem:
+    """One CTO instance: trajectory data plus which steps are optimised."""
+
+    poses: np.ndarray  # T x 3 (x, y, theta), world frame
+    first_step: int  # steps first_step..T-1 are optimised
+    dt: float
+    mass: float
+    inertia: float
+    gravity: np.ndarray  # (2,), m/s^2
+    mu_finger: float
+    fingers: int
+    max_normal_force: float  # N, so that |force| <= max_force inside the cone
+    com: np.ndarray  # T x 2
+    acceleration: np.ndarray  # T x 2
+    angular_acceleration: np.ndarray  # T
+    facet_a: np.ndarray  # T x F x 2, world start point of each facet
+    facet_b: np.ndarray  # T x F x 2
+    facet_normal: np.ndarray  # T x F x 2, unit, into the object
+    facet_tangent: np.ndarray  # T x F x 2, unit, from a to b
+    facet_length: np.ndarray  # F
+    env_contacts: tuple[EnvContact, ...]
+    ground: tuple[GroundContact, ...]
+    world_pieces: tuple[HalfPlanes, ...]
+    object_pieces: tuple[HalfPlanes, ...]  # body frame
+    bounds: tuple[float, float, float, float]  # finger positions: xmin, ymin, xmax, ymax
+    boundary: FingerBoundary | None
+    with_cost: bool
+    options: PlannerOptions
+
+    @property
+    def steps(self) -> range:
+        return range(self.first_step, len(self.poses))
+
+    @property
+    def facets(self) -> range:
+        return range(len(self.facet_length))
+
+    def object_piece_at(self, piece: int, t: int) -> HalfPlanes:
+        """Object piece ``piece`` in the world frame at step t."""
+        hp = self.object_pieces[piece]
+        x, y, theta = self.poses[t]
+        A = hp.A @ rotation(theta).T  # noqa: N806
+        return HalfPlanes(A, hp.b + A @ np.array([x, y]))
+
+
+def build_problem(scenario: Scenario, poses: np.ndarray, options: PlannerOptions,
+                  first_step: int = 0, boundary: FingerBoundary | None = None,
+                  with_cost: bool = False) -> CtoProblem:
+    """Assemble the CTO data for ``poses`` (T x 3) of ``scenario``."""
+    poses = np.asarray(poses, dtype=float)
+    shape = scenario.object
+    body = np.asarray(shape.vertices, dtype=float)
+    kin = object_kinematics(poses, shape.com, options.dt)
+    world = body_points_world(body, poses)
+    a, b = world, np.roll(world, -1, axis=1)
+    length = np.linalg.norm(b - a, axis=2)
+    tangent = (b - a) / length[..., None]
+    normal = np.stack([-tangent[..., 1], tangent[..., 0]], axis=-1)
+    ws = workspace_box(scenario, poses, options.finger_reach)
+    mu = scenario.friction.finger
+    return CtoProblem(
+        poses=poses, first_step=first_step, dt=options.dt, mass=shape.mass,
+        inertia=shape.inertia, gravity=np.asarray(scenario.gravity, dtype=float),
+        mu_finger=mu, fingers=scenario.fingers.count,
+        max_normal_force=scenario.fingers.max_force / math.sqrt(1 + mu * mu),
+        com=kin.com, acceleration=kin.acceleration,
+        angular_acceleration=kin.angular_acceleration,
+        facet_a=a, facet_b=b, facet_normal=normal, facet_tangent=tangent,
+        facet_length=length[0],
+        env_contacts=detect_contacts(scenario, poses, options.contact_tolerance,
+                                     options.slip_speed),
+        ground=ground_contacts(scenario, poses, options.slip_speed),
+        world_pieces=world_pieces(scenario, ws, options.finger_radius),
+        object_pieces=object_pieces(shape.vertices),
+        bounds=tuple(float(v) for v in ws.bounds),  # type: ignore[arg-type]
+        boundary=boundary, with_cost=with_cost, options=options,
+    )

@@ -1,0 +1,170 @@
+"""The solver adapter: the only module that talks to a solver.
+
+HiGHS is used through Pyomo's persistent interface (``pyomo.contrib.solver``), so
+that an outer-approximation loop can add cuts, fix binaries and swap objectives
+without rebuilding. Any other Pyomo MILP solver a user has installed (gurobi,
+cplex, scip, cbc, ...) works through ``pyo.SolverFactory``. Infeasible and
+time-limit are results (``SolveOutcome.status``); a missing or crashed solver raises
+``SolverError``.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+import pyomo.environ as pyo
+from pyomo.opt import TerminationCondition as LegacyTC
+
+from vimiqp.errors import SolverError
+
+log = logging.getLogger(__name__)
+
+Status = Literal["optimal", "feasible", "infeasible", "time_limit"]
+
+# Measured on the contact optimisation (docs/performance.md): a small cut pool keeps HiGHS
+# from spending its time in root-node separation on these short-lived feasibility MILPs.
+HIGHS_OPTIONS: dict[str, Any] = {"mip_pool_soft_limit": 500, "threads": 1,
+                                 "random_seed": 0}
+
+
+@dataclass(frozen=True)
+class SolveOutcome:
+    """How one solve ended. ``bound`` is the proven bound on the objective (minimising)."""
+
+    status: Status
+    objective: float | None
+    bound: float | None
+    seconds: float
+
+    @property
+    def has_solution(self) -> bool:
+        return self.status in ("optimal", "feasible")
+
+
+class SolverSession:
+    """One solver attached to one model for a sequence of solves."""
+
+    def __init__(self, model: pyo.ConcreteModel, solver: str = "highs") -> None:
+        self.model = model
+        self.name = solver
+        self.tee = False
+        if solver == "highs":
+            self._solver = _highs()
+        else:
+            self._solver = pyo.SolverFactory(solver)
+            if self._solver is None or not self._solver.available(exception_flag=False):
+                raise SolverError(f"solver {solver!r} is not installed or not licensed "
+                                  f"(install it, or use --solver highs: pip install highspy)")
+
+    def solve(self, time_limit: float, rel_gap: float = 1e-4) -> SolveOutcome:
+        """Solve the model as it now stands; load the solution into it if there is one."""
+        time_limit = max(time_limit, 0.01)
+        start = time.perf_counter()
+        try:
+            if self.name == "highs":
+                outcome = self._solve_highs(time_limit, rel_gap)
+            else:
+                outcome = self._solve_legacy(time_limit, rel_gap)
+        except SolverError:
+            raise
+        except Exception as exc:  # a crashed solver is an error, not a result
+            raise SolverError(f"{self.name} failed: {exc}") from exc
+        seconds = time.perf_counter() - start
+        return SolveOutcome(outcome[0], outcome[1], outcome[2], seconds)
+
+    def _solve_highs(self, time_limit: float, rel_gap: float
+                     ) -> tuple[Status, float | None, float | None]:
+        from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
+
+        res = self._solver.solve(self.model, time_limit=time_limit, rel_gap=rel_gap,
+                                 load_solutions=False,
+                                 raise_exception_on_nonoptimal_result=False,
+                                 solver_options=dict(HIGHS_OPTIONS), tee=self.tee)
+        tc = res.termination_condition
+        has = res.solution_status in (SolutionStatus.feasible, SolutionStatus.optimal)
+        if has:
+            res.solution_loader.load_vars()
+        bound = _finite(res.objective_bound)
+        objective = _finite(res.incumbent_objective)
+        if tc == TerminationCondition.convergenceCriteriaSatisfied and has:
+            return "optimal", objective, bound
+        if tc in (TerminationCondition.provenInfeasible,
+                  TerminationCondition.infeasibleOrUnbounded):
+            return "infeasible", None, None
+        if tc in (TerminationCondition.maxTimeLimit, TerminationCondition.iterationLimit,
+                  TerminationCondition.interrupted):
+            return ("feasible" if has else "time_limit"), objective, bound
+        if has:
+            return "feasible", objective, bound
+        raise SolverError(f"highs ended with {tc.name}")
+
+    def _solve_legacy(self, time_limit: float, rel_gap: float
+                      ) -> tuple[Status, float | None, float | None]:
+        options = {"gurobi": {"TimeLimit": time_limit, "MIPGap": rel_gap},
+                   "cplex": {"timelimit": time_limit, "mipgap": rel_gap},
+                   "scip": {"limits/time": time_limit, "limits/gap": rel_gap},
+                   "cbc": {"sec": time_limit, "ratioGap": rel_gap}}.get(self.name, {})
+        res = self._solver.solve(self.model, options=options, load_solutions=False)
+        tc = res.solver.termination_condition
+        if tc in (LegacyTC.infeasible, LegacyTC.infeasibleOrUnbounded):
+            return "infeasible", None, None
+        has = len(res.solution) > 0
+        if has:
+            self.model.solutions.load_from(res)
+        obj = _finite(pyo.value(_objective(self.model))) if has else None
+        bound = _finite(getattr(res.problem, "lower_bound", None))
+        if tc == LegacyTC.optimal:
+            return "optimal", obj, bound if bound is not None else obj
+        if tc in (LegacyTC.maxTimeLimit, LegacyTC.maxIterations):
+            return ("feasible" if has else "time_limit"), obj, bound
+        if has:
+            return "feasible", obj, bound
+        raise SolverError(f"{self.name} ended with {tc}")
+
+
+def _objective(model: pyo.ConcreteModel) -> Any:
+    return next(model.component_data_objects(pyo.Objective, active=True))
+
+
+def _finite(value: Any) -> float | None:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        return None
+    return v if math.isfinite(v) else None
+
+
+def _highs() -> Any:
+    try:
+        from pyomo.contrib.solver.solvers.highs import Highs
+    except ImportError as exc:  # pragma: no cover - depends on the pyomo version
+        raise SolverError(f"pyomo has no HiGHS interface ({exc}); pip install 'pyomo>=6.9'") from exc
+    solver = Highs()
+    if not solver.available():
+        raise SolverError("HiGHS is not installed: pip install highspy")
+    return solver
+
+
+def write_model(model: pyo.ConcreteModel, path: str | Path) -> Path:
+    """Write the model to an LP or MPS file (by suffix) for inspection."""
+    path = Path(path)
+    fmt = "mps" if path.suffix.lower() == ".mps" else "lp"
+    model.write(str(path), format=fmt, io_options={"symbolic_solver_labels": True})
+    return path
+
+
+def model_size(model: pyo.ConcreteModel) -> dict[str, int]:
+    """Counts of free variables, binaries and constraints of a model."""
+    variables = binaries = 0
+    for v in model.component_data_objects(pyo.Var, active=True):
+        if v.fixed:
+            continue
+        variables += 1
+        binaries += int(v.is_binary())
+    constraints = sum(1 for _ in model.component_data_objects(pyo.Constraint, active=True))
+    return {"variables": variables, "binaries": binaries, "constraints": constraints}
