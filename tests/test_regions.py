@@ -77,3 +77,28 @@ def test_star_polygons_tile_exactly(radii):
     pieces = convex_pieces(star)
     assert_exact_convex_cover(star, pieces)
     assert len(pieces) <= n - 2  # never worse than the triangulation
+
+
+hull_coords = st.floats(-0.15, 0.15, allow_nan=False)
+convex_objects = st.lists(st.tuples(hull_coords, hull_coords), min_size=3, max_size=8).map(
+    lambda pts: Polygon(pts).convex_hull).filter(lambda h: h.geom_type == "Polygon"
+                                                 and h.area > 1e-3)
+obstacles = st.lists(st.tuples(st.floats(0.1, 1.2), st.floats(0.1, 0.8), st.floats(0.05, 0.3)),
+                     max_size=3)
+
+
+@settings(max_examples=15, deadline=None, derandomize=True)
+@given(hull=convex_objects, theta=st.floats(-math.pi / 2, math.pi / 2),
+       width=st.floats(0.8, 1.6), height=st.floats(0.6, 1.2), boxes=obstacles)
+def test_regions_of_random_cfree_slices_are_convex_and_cover_them(hull, theta, width, height,
+                                                                 boxes):
+    from vimiqp.geometry.cfree import cfree_slice
+    from vimiqp.scenario import Environment, ObjectShape, Pose, Scenario
+
+    obs = tuple(((x, y), (x + s, y), (x + s, y + s), (x, y + s)) for x, y, s in boxes
+                if x + s < width and y + s < height)
+    env = Environment(((0.0, 0.0), (width, 0.0), (width, height), (0.0, height)), obs)
+    vertices = tuple(hull.exterior.coords)[:-1]
+    pose = Pose(0.5, 0.5, 0.0)
+    free = cfree_slice(Scenario("p", "sagittal", ObjectShape(vertices), env, pose, pose), theta)
+    assert_exact_convex_cover(free, convex_pieces(free))
