@@ -83,6 +83,13 @@ def test_slice_angles_add_start_and_goal_once():
     angles = slice_angles(box_scenario(RECT, start=start, goal=goal, planner=options))
     assert len(angles) == 8
     assert 0.1 in angles and list(angles) == sorted(angles)
+    assert math.pi / 2 - 1e-12 in angles and math.pi / 2 not in angles  # snapped to the goal
+
+
+def test_slice_angles_snap_to_a_goal_given_in_degrees():
+    goal = Pose(0.5, 0.25, math.radians(-60))  # not bit-equal to -pi/2 + pi/6
+    angles = slice_angles(box_scenario(RECT, goal=goal, planner=PlannerOptions(slices=7)))
+    assert len(angles) == 7 and goal.theta in angles
 
 
 def random_convex(draw_points: list[tuple[float, float]]) -> tuple[tuple[float, float], ...]:

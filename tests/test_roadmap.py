@@ -136,6 +136,14 @@ def test_wall_splitting_the_box_is_unreachable_with_a_message():
     assert "no sequence of slices connects them" in values.message
 
 
+def test_goal_at_minus_60_degrees_is_located_in_its_slice():
+    boundary = ((0, 0), (1, 0), (1, 0.5), (0, 0.5))
+    roadmap = build_roadmap(scenario(SQUARE, boundary, (0.2, 0.2, 0),
+                                     (0.8, 0.2, math.radians(-60))))
+    assert len(roadmap.slices) == 7
+    assert roadmap.regions[roadmap.goal_region].theta == math.radians(-60)
+
+
 def test_pose_in_the_wall_is_a_geometry_error_naming_pose_and_slice():
     boundary = ((0, 0), (1, 0), (1, 0.5), (0, 0.5))
     with pytest.raises(GeometryError, match=r"start pose \(0\.5 m, 0\.05 m, 0 deg\).*0 deg"):

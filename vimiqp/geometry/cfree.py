@@ -56,12 +56,16 @@ class CSpaceParts:
 def slice_angles(scenario: Scenario) -> tuple[float, ...]:
     """The regular slices plus the exact start and goal orientations (radians, sorted).
 
-    Start and goal get their own slice unless one is within 1e-9 rad already, so that
-    they can be located in a region of exactly their orientation.
+    Start and goal get their own slice, so that they can be located in a region of
+    exactly their orientation. A regular slice within 1e-9 rad of one is replaced by the
+    pose's exact angle: ``-pi/2 + 2 * pi/6`` is not ``radians(-30)`` in floating point.
     """
     angles = list(scenario.planner.slice_angles())
     for theta in (scenario.start.theta, scenario.goal.theta):
-        if all(abs(theta - a) > ANGLE_MATCH for a in angles):
+        near = [k for k, a in enumerate(angles) if abs(theta - a) <= ANGLE_MATCH]
+        if near:
+            angles[near[0]] = theta
+        else:
             angles.append(theta)
     return tuple(sorted(angles))
 
