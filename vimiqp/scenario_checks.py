@@ -386,5 +386,6 @@ def _load(text: str, source: str) -> dict[Any, Any]:
         raise ScenarioError(source, "<file>", "is empty (expected a scenario mapping)")
     if not isinstance(data, dict):
         raise ScenarioError(source, "<file>", "expected a mapping of scenario keys "
-                            f"({', '.join(TOP_REQUIRED)}, ...) (got {_show(data)})", 1)
+                            f"({', '.join(TOP_REQUIRED)}, ...) (got {_show(data)})",
+                            getattr(data, "line", 1))
     return data
