@@ -1,0 +1,8 @@
+# no goal
+name: tiny
+plane: sagittal
+object:
+  vertices: [[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]
+environment:
+  boundary: [[-1, 0], [1, 0], [1, 1], [-1, 1]]
+start: [0, 0.1, 0]

@@ -1,0 +1,3 @@
+# a list, not a mapping
+- name: tiny
+- plane: sagittal

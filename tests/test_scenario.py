@@ -1,0 +1,296 @@
+"""Scenario files: the six shipped scenarios, the format's defaults, and every kind of bad input."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from shapely.geometry import box as _box
+
+from vimiqp.errors import ScenarioError
+from vimiqp.geometry.collision import free_space, object_polygon, penetration_depth
+from vimiqp.geometry.polygons import signed_area
+from vimiqp.options import PlannerOptions
+from vimiqp.scenario import Fingers, Friction, Scenario, load_scenario
+from vimiqp.scenario_checks import parse_scenario
+
+BAD = Path(__file__).parent / "data" / "bad"
+SHIPPED = {"block-pivot", "corridor", "peg", "t-unpeg", "unpeg", "unpeg-traversal"}
+
+TINY = """\
+name: tiny
+plane: sagittal
+object:
+  vertices: [[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]
+environment:
+  boundary: [[-1, 0], [1, 0], [1, 1], [-1, 1]]
+start: [0, 0.1, 0]
+goal: [0.5, 0.1, 90]
+"""
+
+
+def shipped(name: str) -> Scenario:
+    return load_scenario(Path(__file__).parent.parent / "scenarios" / f"{name}.yaml")
+
+
+def bounds(scenario: Scenario, which: str) -> tuple[float, ...]:
+    body = object_polygon(scenario.object, getattr(scenario, which))
+    return tuple(round(b, 9) for b in body.bounds)
+
+
+# --- the shipped scenarios ---
+
+
+def test_all_six_scenarios_ship_and_load(scenario_paths):
+    assert {p.stem for p in scenario_paths} >= SHIPPED
+    for path in scenario_paths:
+        scenario = load_scenario(path)
+        assert scenario.source == str(path)
+        assert scenario.description, f"{path.name} has no description"
+
+
+@pytest.mark.parametrize("name", sorted(SHIPPED))
+def test_start_and_goal_touch_but_do_not_penetrate(name):
+    scenario = shipped(name)
+    free = free_space(scenario.environment)
+    for pose in (scenario.start, scenario.goal):
+        assert penetration_depth(free, object_polygon(scenario.object, pose)) <= 1e-6
+
+
+@pytest.mark.parametrize("name", sorted(SHIPPED))
+def test_paper_settings(name):
+    scenario = shipped(name)
+    assert scenario.object.mass == 0.1
+    assert scenario.friction.finger == scenario.friction.environment == 0.1
+    assert scenario.fingers == Fingers(count=2, max_force=10.0)
+    assert scenario.planner.slices == 7
+    assert scenario.planner.slice_range == pytest.approx((-math.pi / 2, math.pi / 2))
+    assert scenario.planner.mccormick_segments == 12 and scenario.planner.dt == 0.1
+    assert signed_area(scenario.object.vertices) > 0
+    assert signed_area(scenario.environment.boundary) > 0
+
+
+def test_block_pivot_square_inertia_and_radians():
+    scenario = shipped("block-pivot")
+    a, m = 0.4, 0.1
+    assert scenario.object.inertia == pytest.approx(m * (a * a + a * a) / 12)
+    assert scenario.goal.theta == pytest.approx(math.pi / 2)
+    assert bounds(scenario, "start") == (-0.2, 0.0, 0.2, 0.4)  # resting on the floor
+
+
+def test_corridor_rectangle_area_and_gap():
+    scenario = shipped("corridor")
+    assert signed_area(scenario.object.vertices) == pytest.approx(0.195 * 0.78)
+    boundary = scenario.environment.boundary
+    assert (0.0, 0.6) in boundary and (0.0, 0.4) in boundary  # the 0.2 m gap
+
+
+def test_peg_goal_is_in_the_slot_turned_by_minus_90():
+    scenario = shipped("peg")
+    assert scenario.name == "peg-in-wall"
+    assert scenario.goal.theta == pytest.approx(-math.pi / 2)
+    assert bounds(scenario, "goal") == (0.35, 0.5, 0.95, 0.7)
+
+
+def test_t_is_minus_s_with_bar_in_the_hole_then_standing_on_the_floor():
+    scenario = shipped("t-unpeg")
+    vertices = scenario.object.vertices
+    assert len(vertices) == 8 and signed_area(vertices) > 0
+    assert signed_area(vertices) == pytest.approx(0.64 * 0.16 + 0.16 * 0.48)
+    assert (0.32, -0.16) in vertices and (0.08, 0.48) in vertices  # B = -S: bar at the bottom
+    # start: bar upright in the hole, stem lying on the floor to the left
+    start = object_polygon(scenario.object, scenario.start)
+    expected = _box(-0.08, -0.24, 0.08, 0.40).union(_box(-0.56, 0.0, -0.08, 0.16))
+    assert start.symmetric_difference(expected).area == pytest.approx(0.0, abs=1e-12)
+    # goal: an inverted T, bar on the floor around x = 0.5, stem up
+    goal = object_polygon(scenario.object, scenario.goal)
+    expected = _box(0.18, 0.0, 0.82, 0.16).union(_box(0.42, 0.16, 0.58, 0.64))
+    assert goal.symmetric_difference(expected).area == pytest.approx(0.0, abs=1e-12)
+
+
+def test_unpeg_traversal_is_unpeg_seen_from_above():
+    sagittal, traversal = shipped("unpeg"), shipped("unpeg-traversal")
+    assert (sagittal.plane, traversal.plane) == ("sagittal", "traversal")
+    assert sagittal.object == traversal.object and sagittal.environment == traversal.environment
+    assert (sagittal.start, sagittal.goal) == (traversal.start, traversal.goal)
+    assert traversal.friction.ground == 0.3 and traversal.gravity == (0.0, 0.0)
+    assert bounds(sagittal, "start") == (-0.08, -0.5, 0.08, 0.1)  # on the bottom of the hole
+
+
+# --- the format's defaults and conversions ---
+
+
+def test_defaults_of_a_minimal_file():
+    scenario = parse_scenario(TINY, "tiny.yaml")
+    assert scenario.object.mass == 0.1 and scenario.environment.obstacles == ()
+    assert scenario.friction == Friction() and scenario.fingers == Fingers()
+    assert scenario.planner == PlannerOptions()
+    assert scenario.description == "" and scenario.goal.theta == pytest.approx(math.pi / 2)
+
+
+def test_clockwise_outline_is_stored_counter_clockwise():
+    text = TINY.replace("[[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]",
+                        "[[-0.1, 0.1], [0.1, 0.1], [0.1, -0.1], [-0.1, -0.1]]")
+    scenario = parse_scenario(text, "cw.yaml")
+    assert signed_area(scenario.object.vertices) > 0
+    assert set(scenario.object.vertices) == {(-0.1, 0.1), (0.1, 0.1), (0.1, -0.1), (-0.1, -0.1)}
+
+
+def test_planner_block_maps_to_options_in_radians():
+    text = TINY + ("planner:\n  slices: 5\n  slice_range: [-45, 45]\n  dt: 5e-2\n"
+                   "  max_samples: 3\n  mccormick_segments: 8\n  seed: 7\n  time_limit: 30\n")
+    options = parse_scenario(text, "p.yaml").planner
+    assert (options.slices, options.max_samples, options.mccormick_segments) == (5, 3, 8)
+    assert options.slice_range == pytest.approx((-math.pi / 4, math.pi / 4))
+    assert (options.dt, options.seed, options.time_limit) == (0.05, 7, 30.0)
+
+
+def test_obstacles_inside_the_boundary_are_kept_counter_clockwise():
+    text = TINY.replace("  boundary:", "  obstacles:\n    - [[0.3, 0.5], [0.3, 0.7], [0.5, 0.7]]"
+                        "\n  boundary:")
+    (obstacle,) = parse_scenario(text, "o.yaml").environment.obstacles
+    assert signed_area(obstacle) > 0
+
+
+# --- bad input: one case per kind of violation ---
+
+VERTS = "[[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]"
+BOUNDARY = "[[-1, 0], [1, 0], [1, 1], [-1, 1]]"
+BAD_EDITS = [
+    # (case, old text, new text, key in the message, words in the message)
+    ("unknown top key", "goal:", "gaol: [0, 0, 0]\ngoal:", "gaol", "did you mean 'goal'"),
+    ("unknown nested key", "  vertices", "  mas: 1\n  vertices", "object.mas",
+     "did you mean 'mass'"),
+    ("missing key", "plane: sagittal\n", "", "plane", "missing"),
+    ("missing nested key", f"  vertices: {VERTS}\n", "  mass: 0.1\n", "object.vertices", "missing"),
+    ("bad name", "name: tiny", "name: Tiny Box", "name", "[a-z0-9-]+"),
+    ("name not a string", "name: tiny", "name: 12", "name", "string"),
+    ("wrong format", "name: tiny", "format: vimiqp.scenario/2\nname: tiny", "format",
+     "vimiqp.scenario/1"),
+    ("unknown plane", "plane: sagittal", "plane: vertical", "plane", "sagittal, traversal"),
+    ("block not a mapping", f"object:\n  vertices: {VERTS}\n", "object: [1, 2]\n", "object",
+     "mapping"),
+    ("bool is not a number", f"  vertices: {VERTS}", f"  vertices: {VERTS}\n  mass: true",
+     "object.mass", "number (got true)"),
+    ("nan", f"  vertices: {VERTS}", f"  vertices: {VERTS}\n  mass: .nan", "object.mass", "finite"),
+    ("infinity", "goal: [0.5, 0.1, 90]", "goal: [.inf, 0.1, 90]", "goal", "finite"),
+    ("non-positive mass", f"  vertices: {VERTS}", f"  vertices: {VERTS}\n  mass: 0",
+     "object.mass", "positive"),
+    ("pose of 2 numbers", "start: [0, 0.1, 0]", "start: [0, 0.1]", "start", "[x, y, theta]"),
+    ("point of 1 number", VERTS, "[[-0.1, -0.1], [0.1], [0.1, 0.1], [-0.1, 0.1]]",
+     "object.vertices[1]", "[x, y]"),
+    ("self-intersecting outline", VERTS, "[[-0.1, -0.1], [0.1, 0.1], [0.1, -0.1], [-0.1, 0.1]]",
+     "object.vertices", "not a simple polygon"),
+    ("two distinct vertices", VERTS, "[[0, 0], [0.1, 0], [0, 0]]", "object.vertices",
+     "3 distinct vertices"),
+    ("zero area", VERTS, "[[0, 0], [0.1, 0], [0.2, 0]]", "object.vertices", "zero area"),
+    ("closed outline", VERTS, VERTS[:-1] + ", [-0.1, -0.1]]", "object.vertices",
+     "list each vertex once"),
+    ("repeated vertex", VERTS, "[[-0.1, -0.1], [0.1, -0.1], [0.1, -0.1], [0.1, 0.1]]",
+     "object.vertices", "twice"),
+    ("self-intersecting boundary", BOUNDARY, "[[-1, 0], [1, 1], [1, 0], [-1, 1]]",
+     "environment.boundary", "not a simple polygon"),
+    ("obstacle not simple", "  boundary:", "  obstacles:\n    - [[0, 0.5], [0.2, 0.7], [0.2, 0.5],"
+     " [0, 0.7]]\n  boundary:", "environment.obstacles[0]", "not a simple polygon"),
+    ("obstacle outside", "  boundary:", "  obstacles: [[[0.9, 0.5], [1.5, 0.5], [1.5, 0.7]]]\n"
+     "  boundary:", "environment.obstacles[0]", "not inside the boundary"),
+    ("finger friction", "goal:", "friction: {finger: 2.5}\ngoal:", "friction.finger", "[0, 2]"),
+    ("environment friction", "goal:", "friction: {environment: -0.1}\ngoal:",
+     "friction.environment", "[0, 2]"),
+    ("ground friction", "goal:", "friction: {ground: 3}\ngoal:", "friction.ground", "[0, 2]"),
+    ("no fingers", "goal:", "fingers: {count: 0}\ngoal:", "fingers.count", "1 to 4"),
+    ("five fingers", "goal:", "fingers: {count: 5}\ngoal:", "fingers.count", "1 to 4"),
+    ("max_force", "goal:", "fingers: {max_force: 0}\ngoal:", "fingers.max_force", "positive"),
+    ("no slices", "goal:", "planner: {slices: 0}\ngoal:", "planner.slices", "at least 1"),
+    ("fractional slices", "goal:", "planner: {slices: 2.5}\ngoal:", "planner.slices", "whole"),
+    ("empty slice range", "goal:", "planner: {slice_range: [30, -30]}\ngoal:",
+     "planner.slice_range", "lo < hi"),
+    ("point slice range", "goal:", "planner: {slice_range: [0, 0]}\ngoal:",
+     "planner.slice_range", "lo < hi"),
+    ("dt", "goal:", "planner: {dt: 0}\ngoal:", "planner.dt", "positive"),
+    ("max_samples", "goal:", "planner: {max_samples: 0}\ngoal:", "planner.max_samples",
+     "at least 1"),
+    ("mccormick", "goal:", "planner: {mccormick_segments: 0}\ngoal:",
+     "planner.mccormick_segments", "at least 1"),
+    ("time_limit", "goal:", "planner: {time_limit: -5}\ngoal:", "planner.time_limit", "positive"),
+    ("negative seed", "goal:", "planner: {seed: -1}\ngoal:", "planner.seed", "at least 0"),
+    ("start penetrates", "start: [0, 0.1, 0]", "start: [0, 0.09, 0]", "start",
+     "penetrates the environment by 0.01 m"),
+    ("goal penetrates when turned", "goal: [0.5, 0.1, 90]", "goal: [0.5, 0.1, 45]", "goal",
+     "penetrates the environment by 0.0414214 m"),
+    ("goal outside", "goal: [0.5, 0.1, 90]", "goal: [5, 5, 0]", "goal", "outside the boundary"),
+    ("duplicate key", "goal:", "name: again\ngoal:", "name", "twice"),
+]
+
+
+@pytest.mark.parametrize(("case", "old", "new", "key", "words"), BAD_EDITS,
+                         ids=[edit[0] for edit in BAD_EDITS])
+def test_bad_input_names_the_key(tmp_path, case, old, new, key, words):
+    assert old in TINY, case
+    path = tmp_path / "bad.yaml"
+    path.write_text(TINY.replace(old, new, 1))
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(path)
+    assert info.value.key == key
+    assert str(info.value).startswith(f"{path}:")
+    assert f": {key}: " in str(info.value) and words in str(info.value)
+
+
+def test_error_points_at_the_yaml_line():
+    text = TINY + "friction:\n  finger: 0.1\n  enviroment: 0.1\n"
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(text, "f.yaml")
+    assert info.value.line == 11
+    assert str(info.value) == ("f.yaml:11: friction.enviroment: unknown key "
+                               "(did you mean 'environment'?) (got 'enviroment')")
+
+
+def test_penetration_message_names_the_pose_and_depth():
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(TINY.replace("start: [0, 0.1, 0]", "start: [0, 0.05, 0]"), "f.yaml")
+    assert str(info.value) == ("f.yaml:7: start: the object at this pose penetrates the "
+                               "environment by 0.05 m (more than the 1e-06 m tolerance) "
+                               "(got [0, 0.05, 0])")
+
+
+def test_touching_within_the_tolerance_is_valid():
+    parse_scenario(TINY.replace("start: [0, 0.1, 0]", "start: [0, 0.0999995, 0]"), "f.yaml")
+
+
+BAD_FILES = {
+    "bad-name": "name", "bool-mass": "object.mass", "empty": "<file>",
+    "goal-outside": "goal", "missing-goal": "goal", "not-a-mapping": "<file>",
+    "obstacle-outside": "environment.obstacles[0]", "self-intersecting": "object.vertices",
+    "start-penetrates": "start", "syntax-error": "<yaml>", "typo-fricton": "fricton",
+}
+
+
+def test_every_bad_file_is_listed():
+    assert {p.stem for p in BAD.glob("*.yaml")} == set(BAD_FILES)
+
+
+@pytest.mark.parametrize(("stem", "key"), sorted(BAD_FILES.items()))
+def test_bad_files(stem, key):
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(BAD / f"{stem}.yaml")
+    assert info.value.key == key
+
+
+def test_unreadable_file(tmp_path):
+    with pytest.raises(ScenarioError, match="<file>: cannot be read"):
+        load_scenario(tmp_path / "nope.yaml")
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(position=st.integers(0, len(TINY) - 1), junk=st.sampled_from(
+    ["", "x", "-", ":", "[", "]", "0", ".", "\n", " ", "#", "9e9", "!!", "&a", "*a", "{"]),
+    width=st.integers(0, 3))
+def test_any_corruption_gives_a_scenario_or_a_scenario_error(position, junk, width):
+    text = TINY[:position] + junk + TINY[position + width:]
+    try:
+        parse_scenario(text, "fuzz.yaml")
+    except ScenarioError as exc:
+        assert str(exc).startswith("fuzz.yaml")
