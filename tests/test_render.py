@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import synthetic_plans
 from click.testing import CliRunner
 from PIL import Image
 
@@ -119,6 +120,17 @@ def test_key_frames_are_capped_and_keep_first_and_last() -> None:
     assert key_frames(unsolved_plan()) == ()
 
 
+@pytest.mark.parametrize("build", [synthetic_plans.block_resting_on_floor,
+                                   synthetic_plans.block_carried,
+                                   synthetic_plans.block_pushed_traversal])
+def test_plans_without_switches_have_only_first_and_last_key_frames(build, tmp_path: Path) -> None:
+    """The shared exact plans keep their contacts throughout: two panels, and they draw."""
+    plan = build()
+    assert contact_switches(plan) == ()
+    assert key_frames(plan) == (0, len(plan.steps) - 1)
+    assert draw_storyboard(plan, tmp_path / "plan.png", dpi=40).read_bytes()[:8] == PNG_SIGNATURE
+
+
 def test_sticking_finger_stays_on_the_object_between_steps() -> None:
     """Interpolated frames move a sticking finger with the body: its body-frame point is
     the same halfway between two steps (contact model of the paper, Sec. IV)."""
@@ -158,6 +170,29 @@ def test_animation_gif_has_frames_and_stays_small(tmp_path: Path) -> None:
         assert getattr(image, "n_frames", 1) == 45
     assert out.stat().st_size < 2_000_000
     assert [p.name for p in tmp_path.iterdir()] == ["plan.gif"]  # no temporary left
+
+
+def test_interrupted_animation_keeps_the_old_gif(tmp_path: Path,
+                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+    """An interrupt while frames are drawn leaves the previous plan.gif and no half file."""
+    import vimiqp.render.animation as animation
+
+    old = draw_animation(t_push_plan(4), tmp_path / "plan.gif")
+    before = old.read_bytes()
+    calls = {"n": 0}
+    real = animation._draw_frame
+
+    def interrupted(*args: object, **kwargs: object) -> object:
+        calls["n"] += 1
+        if calls["n"] == 3:
+            raise KeyboardInterrupt
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(animation, "_draw_frame", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        draw_animation(pivot_plan(20), tmp_path / "plan.gif")
+    assert old.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["plan.gif"]
 
 
 def test_unsolved_plan_animates_as_one_frame(tmp_path: Path) -> None:

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import logging
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -141,8 +140,7 @@ def draw_animation(plan: Plan, path: Path, fps: int = 15, max_frames: int = 150)
     times = frame_times(plan, fps, max_frames)
     scale = style.force_scale(plan)
     fig, ax = _figure(plan)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".gif", dir=path.parent)
-    os.close(fd)
+    tmp = style.temporary_sibling(path)
     try:
         writer = PillowWriter(fps=fps)
         with writer.saving(fig, tmp, dpi=DPI):
@@ -155,7 +153,7 @@ def draw_animation(plan: Plan, path: Path, fps: int = 15, max_frames: int = 150)
                     artist.remove()
         os.replace(tmp, path)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        tmp.unlink(missing_ok=True)
         raise
     log.info("animation: %s (%d frames, %d bytes)", path, len(times), path.stat().st_size)
     return path

@@ -12,7 +12,6 @@ from __future__ import annotations
 import logging
 import math
 import os
-import tempfile
 import textwrap
 from dataclasses import dataclass
 from pathlib import Path
@@ -94,17 +93,23 @@ def key_frames(plan: Plan, limit: int = MAX_KEY_FRAMES) -> tuple[int, ...]:
 
 
 def _event_text(plan: Plan, frames: tuple[int, ...]) -> list[str]:
-    """Legend rows "k (step i, t s): what changed", one per key frame."""
-    changes = {s.step: s.changes for s in contact_switches(plan)}
+    """Legend rows "k (step i, t s): what changed", one per key frame; when the cap on key
+    frames dropped switches, the row says how many happened since the previous frame."""
+    switches = contact_switches(plan)
+    changes = {s.step: s.changes for s in switches}
     rows = []
     for k, i in enumerate(frames, start=1):
         what = list(changes.get(i, ()))
         if i == 0:
             what.insert(0, "start")
+        skipped = sum(1 for s in switches if frames[max(k - 2, 0)] < s.step < i)
+        if skipped:
+            what.append(f"+{skipped} switches since {k - 1}")
         if i == len(plan.steps) - 1:
             what.append("end")
         head = f"{k} (step {i}, t={plan.steps[i].t:.2f} s): "
-        rows.append(textwrap.fill(head + "; ".join(what), width=38, subsequent_indent="   "))
+        rows.append(textwrap.fill(head + "; ".join(what), width=38, subsequent_indent="   ",
+                                  break_long_words=False, break_on_hyphens=False))
     return rows
 
 
@@ -247,13 +252,12 @@ def draw_storyboard(plan: Plan, path: Path, dpi: float = 110) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig = render_storyboard(plan, dpi)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".png", dir=path.parent)
-    os.close(fd)
+    tmp = style.temporary_sibling(path)
     try:
         fig.savefig(tmp, dpi=dpi, format="png")
         os.replace(tmp, path)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        tmp.unlink(missing_ok=True)
         raise
     log.info("storyboard: %s (%d key frames)", path, len(key_frames(plan)))
     return path
