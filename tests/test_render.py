@@ -11,6 +11,7 @@ import dataclasses
 import json
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -21,6 +22,7 @@ from PIL import Image
 from vimiqp.cli.main import cli
 from vimiqp.geometry.polygons import rotation, to_world
 from vimiqp.planfile import ContactForce, FingerState, Plan, PlanObject, Step, write_plan
+from vimiqp.render import style
 from vimiqp.render.animation import draw_animation, frame_state, frame_times
 from vimiqp.render.plan import contact_switches, draw_storyboard, key_frames
 
@@ -143,6 +145,21 @@ def test_sticking_finger_stays_on_the_object_between_steps() -> None:
     assert body == pytest.approx([-0.1, 0.02], abs=1e-12)
 
 
+def test_arrow_leaving_the_window_is_clipped_not_dropped() -> None:
+    """Regression: matplotlib hides a whole annotation whose tip is outside the axes, so the
+    weight of a block on the floor vanished from its key-frame panel."""
+    fig = style.new_figure(2.0, 2.0, 100)  # 200 x 200 px
+    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    style.draw_arrow(ax, (0.5, 0.5), (0.0, -2.0), scale=0.5, colour="#ff0000")
+    fig.canvas.draw()
+    rgb = np.asarray(fig.canvas.buffer_rgba())[..., :3].astype(int)  # type: ignore[attr-defined]
+    red = (rgb[..., 0] > 200) & (rgb[..., 1] < 150) & (rgb[..., 2] < 150)
+    rows = np.nonzero(red.any(axis=1))[0]
+    assert rows.size and rows.min() <= 101 and rows.max() >= 197  # centre down to the edge
+
+
 def test_frame_times_span_the_plan_and_respect_the_cap() -> None:
     plan = pivot_plan(60)
     times = frame_times(plan, fps=15, max_frames=150)
@@ -182,7 +199,7 @@ def test_interrupted_animation_keeps_the_old_gif(tmp_path: Path,
     calls = {"n": 0}
     real = animation._draw_frame
 
-    def interrupted(*args: object, **kwargs: object) -> object:
+    def interrupted(*args: Any, **kwargs: Any) -> Any:
         calls["n"] += 1
         if calls["n"] == 3:
             raise KeyboardInterrupt

@@ -161,7 +161,9 @@ def _panel_window(plan: Plan, step: Step, scale: float, aspect: float) -> tuple[
     """A window (xmin, ymin, xmax, ymax) holding the object, fingers and arrow tips,
     widened to the panel's width/height ``aspect`` and at least twice the object's size."""
     pts = [style.object_world(plan, step.pose)]
-    for point, force in _anchored_forces(step):
+    weight = (plan.object.mass * plan.gravity[0], plan.object.mass * plan.gravity[1])
+    com = style.com_world(plan, step.pose)
+    for point, force in [*_anchored_forces(step), ((com[0], com[1]), weight)]:
         pts.append(np.array([point, (point[0] + scale * force[0], point[1] + scale * force[1])]))
     p = np.vstack(pts)
     lo, hi = p.min(axis=0), p.max(axis=0)

@@ -147,9 +147,15 @@ def draw_arrow(ax: Axes, point: Sequence[float], force: Sequence[float], scale: 
     if math.hypot(force[0], force[1]) <= ACTIVE_FORCE:
         return None
     tip = (point[0] + scale * force[0], point[1] + scale * force[1])
-    return ax.annotate("", xy=tip, xytext=(point[0], point[1]), zorder=zorder,
-                       arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 1.3,
-                                   "shrinkA": 0, "shrinkB": 0, "mutation_scale": 8})
+    # annotation_clip=False: by default an annotation whose tip leaves the axes vanishes
+    # whole; instead draw it and clip the arrow at the axes' edge.
+    arrow = ax.annotate("", xy=tip, xytext=(point[0], point[1]), zorder=zorder,
+                        annotation_clip=False,
+                        arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 1.3,
+                                    "shrinkA": 0, "shrinkB": 0, "mutation_scale": 8})
+    if arrow.arrow_patch is not None:
+        arrow.arrow_patch.set_clip_box(ax.bbox)
+    return arrow
 
 
 def draw_contacts(ax: Axes, plan: Plan, fingers: Sequence[FingerState],
