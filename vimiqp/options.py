@@ -32,8 +32,8 @@ class PlannerOptions:
     contact_tolerance: float = 2e-3  # object/environment distance that counts as contact
     finger_radius: float = 2e-3  # fingers keep this clearance from walls
     # --- motion level ---
-    max_step_translation: float = 0.05  # metres the object may move in one step
-    max_step_rotation: float = math.radians(10.0)  # radians it may turn in one step
+    max_step_translation: float = 0.1  # metres the object may move in one step
+    max_step_rotation: float = math.radians(20.0)  # radians it may turn in one step
     p_inside: float = 0.5  # p1 of Sec. IV-B: sample inside the region
     p_edge: float = 0.375  # p2: sample on an edge; the rest on a vertex
     # --- contact optimisation ---
@@ -46,7 +46,10 @@ class PlannerOptions:
     exact_polish: bool = True  # re-solve with contact points fixed so torques are exact
     oa_iterations: int = 20  # outer-approximation rounds of the final (cost) solve
     incremental: bool = True  # solve only a window of recent steps plus the new motion
-    window: int = 4  # steps of the accepted prefix left free in incremental mode
+    window: int = 2  # steps of the accepted prefix left free in incremental mode
+    dwell_steps: int = 3  # rest steps before a motion on every other try (regrasping)
+    chunk_steps: int = 6  # new steps per contact optimisation call in incremental mode
+    cto_time_limit: float = 20.0  # seconds for one contact optimisation call
 
     def __post_init__(self) -> None:
         _check(self.slices >= 1, "slices", "at least 1", self.slices)

@@ -31,7 +31,8 @@ def setup_logging(verbosity: int) -> None:
     level = {-1: logging.WARNING, 0: logging.INFO}.get(verbosity, logging.DEBUG)
     handler = RichHandler(console=stderr, show_path=False, show_time=False)
     logging.basicConfig(level=level, handlers=[handler], format="%(message)s", force=True)
-    logging.getLogger("pyomo").setLevel(logging.ERROR)
+    for noisy in ("pyomo", "matplotlib", "PIL"):
+        logging.getLogger(noisy).setLevel(logging.ERROR)
 
 
 def fail(message: str, code: int) -> None:

@@ -1,0 +1,140 @@
+"""The motion level (paper Sec. IV-B): sampled object motions between roadmap regions.
+
+A motion goes from the current pose through a sampled intermediate pose to a target
+pose in the overlap of the two regions (or to the goal). The first try is a straight
+line; later tries draw the intermediate pose inside the current region (p1), on one
+of its edges (p2) or at one of its vertices. Knots are ``dt`` apart, each leg eased in
+and out so the object starts and ends at rest (the paper's low-speed assumption), and
+bounded per step in translation and rotation. A motion is kept only if the object is
+collision-free at every knot and along the way between knots, intermediate
+orientations included (the authors' code checks neither).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import shapely
+from shapely.ops import nearest_points
+from shapely.geometry import Point, Polygon
+from shapely.geometry.base import BaseGeometry
+
+from vimiqp.geometry.collision import object_polygon, penetration_depth
+from vimiqp.options import PlannerOptions
+from vimiqp.scenario import ObjectShape
+
+Pose3 = tuple[float, float, float]
+SampleKind = Literal["straight", "inside", "edge", "vertex"]
+# How far the object may sink into the environment along a sampled motion (m): well
+# inside the 1e-3 m that plan-format rule 2 allows, so a plan passes `verify`.
+MOTION_TOLERANCE = 5e-4
+CHECK_STEP = 2e-3  # no object point moves more than this (m) between collision checks
+
+
+@dataclass(frozen=True)
+class Motion:
+    """New knots (K x 3, world frame, metres and radians), excluding the starting pose."""
+
+    poses: np.ndarray
+    via: Pose3
+    target: Pose3
+    kind: SampleKind
+
+
+def sample_target(overlap: BaseGeometry, current: Pose3, theta: float, attempt: int,
+                  rng: np.random.Generator) -> Pose3:
+    """The end pose of a motion into the next region: on the first try the point of the
+    regions' overlap closest to the current position, later a uniform random point."""
+    here = Point(current[0], current[1])
+    if attempt == 0 or overlap.area < 1e-12:
+        if attempt == 0:
+            p = nearest_points(overlap, here)[0]
+        else:
+            p = overlap.interpolate(rng.uniform(0, overlap.length))
+        return (p.x, p.y, theta)
+    return (*_uniform_in(overlap, rng), theta)
+
+
+def sample_via(region: Polygon, current: Pose3, target: Pose3, attempt: int,
+               rng: np.random.Generator, options: PlannerOptions) -> tuple[Pose3, SampleKind]:
+    """The intermediate pose (Sec. IV-B): the midpoint first, then inside the region
+    with probability p1, on an edge with p2, at a vertex otherwise."""
+    if attempt == 0:
+        mid = tuple((np.asarray(current) + np.asarray(target)) / 2)
+        return (float(mid[0]), float(mid[1]), float(mid[2])), "straight"
+    theta = current[2]
+    u = rng.uniform()
+    coords = np.asarray(region.exterior.coords)[:-1]
+    if u < options.p_inside:
+        x, y = _uniform_in(region, rng)
+        return (x, y, theta), "inside"
+    if u < options.p_inside + options.p_edge:
+        k = int(rng.integers(len(coords)))
+        a, b = coords[k], coords[(k + 1) % len(coords)]
+        x, y = a + rng.uniform() * (b - a)
+        return (float(x), float(y), theta), "edge"
+    x, y = coords[int(rng.integers(len(coords)))]
+    return (float(x), float(y), theta), "vertex"
+
+
+def _uniform_in(geometry: BaseGeometry, rng: np.random.Generator) -> tuple[float, float]:
+    """A uniform random point of a polygon (rejection from its bounding box)."""
+    minx, miny, maxx, maxy = geometry.bounds
+    for _ in range(200):
+        x, y = rng.uniform(minx, maxx), rng.uniform(miny, maxy)
+        if geometry.covers(Point(x, y)):
+            return float(x), float(y)
+    c = geometry.representative_point()
+    return c.x, c.y
+
+
+def knots(waypoints: list[Pose3], options: PlannerOptions, radius: float) -> np.ndarray:
+    """Knots along the legs between waypoints (excluding the first waypoint), each leg
+    eased (smoothstep) so it starts and ends at rest; the per-step move respects the
+    translation and rotation bounds."""
+    out = []
+    for a, b in zip(waypoints, waypoints[1:], strict=False):
+        a_, b_ = np.asarray(a), np.asarray(b)
+        dist = float(np.hypot(*(b_[:2] - a_[:2])))
+        turn = abs(float(b_[2] - a_[2]))
+        if dist < 1e-9 and turn < 1e-9:
+            continue
+        # smoothstep moves at most 1.5x the mean step in its fastest step
+        n = max(1, math.ceil(1.5 * max(dist / options.max_step_translation,
+                                       turn / options.max_step_rotation)))
+        for k in range(1, n + 1):
+            u = k / n
+            s = 3 * u * u - 2 * u**3
+            out.append(a_ + s * (b_ - a_))
+    return np.array(out).reshape(-1, 3)
+
+
+def first_collision(free: BaseGeometry, shape: ObjectShape, start: Pose3, poses: np.ndarray
+                    ) -> int | None:
+    """Index of the first knot whose arrival (from the previous knot) penetrates the
+    environment deeper than MOTION_TOLERANCE, checking interpolated poses; None if free."""
+    previous = np.asarray(start, dtype=float)
+    radius = shape.radius + math.hypot(*shape.com)
+    for i, pose in enumerate(poses):
+        move = max(float(np.hypot(*(pose[:2] - previous[:2]))),
+                   abs(float(pose[2] - previous[2])) * radius)
+        n = max(1, math.ceil(move / CHECK_STEP))
+        for k in range(1, n + 1):
+            q = previous + (k / n) * (pose - previous)
+            if penetration_depth(free, object_polygon(shape, q)) > MOTION_TOLERANCE:
+                return i
+        previous = pose
+    return None
+
+
+def build_motion(free: BaseGeometry, shape: ObjectShape, current: Pose3, via: Pose3,
+                 target: Pose3, kind: SampleKind, options: PlannerOptions) -> Motion | None:
+    """The knots current -> via -> target, or None if the object would collide."""
+    waypoints = [current, via, target] if kind != "straight" else [current, target]
+    poses = knots(waypoints, options, shape.radius)
+    if len(poses) == 0 or first_collision(free, shape, current, poses) is not None:
+        return None
+    return Motion(poses, via, target, kind)

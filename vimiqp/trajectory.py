@@ -1,0 +1,99 @@
+"""The growing object-contact trajectory of the forward search, and its conversion
+to a plan file. Poses are (x, y, theta) in metres and radians, world frame."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from vimiqp.contact import ContactSolution, CtoProblem, FingerBoundary
+from vimiqp.planfile import ContactForce, FingerState, Plan, PlanObject, Step
+from vimiqp.scenario import Scenario
+
+
+@dataclass
+class StepContacts:
+    """Fingers and forces of one step, as solved."""
+
+    fingers: tuple[FingerState, ...]
+    s: tuple[float, ...]
+    environment: tuple[ContactForce, ...]
+    ground: tuple[ContactForce, ...]
+
+
+@dataclass
+class Trajectory:
+    """Poses and solved contacts so far (mutable, owned by one search)."""
+
+    poses: list[np.ndarray] = field(default_factory=list)
+    contacts: list[StepContacts | None] = field(default_factory=list)
+
+    def __len__(self) -> int:
+        return len(self.poses)
+
+    def truncate(self, length: int) -> None:
+        del self.poses[length:]
+        del self.contacts[length:]
+
+    def extend(self, poses: np.ndarray) -> None:
+        for p in poses:
+            self.poses.append(np.asarray(p, dtype=float))
+            self.contacts.append(None)
+
+    def array(self) -> np.ndarray:
+        return np.array(self.poses).reshape(-1, 3)
+
+    def boundary(self, first_step: int, fingers: int) -> FingerBoundary | None:
+        """Finger state before ``first_step`` for an incremental solve (None at 0)."""
+        if first_step == 0:
+            return None
+        last = self.contacts[first_step - 1]
+        before = self.contacts[first_step - 2] if first_step >= 2 else last
+        assert last is not None and before is not None
+        return FingerBoundary(
+            positions=np.array([f.position for f in last.fingers]),
+            positions_before=np.array([f.position for f in before.fingers]),
+            facet=tuple(f.facet for f in last.fingers),
+            s=last.s,
+        )
+
+    def store(self, problem: CtoProblem, sol: ContactSolution, offset: int) -> None:
+        """Record a solution whose problem's step 0 is trajectory step ``offset``."""
+        for i, t in enumerate(problem.steps):
+            fingers = tuple(
+                FingerState(tuple(sol.positions[c, i]), tuple(sol.forces[c, i]),
+                            None if sol.facets[c, i] < 0 else int(sol.facets[c, i]))
+                for c in range(problem.fingers))
+            env = tuple(ContactForce(ec.point, tuple(sol.env_forces[e]), ec.normal)
+                        for e, ec in enumerate(problem.env_contacts)
+                        if ec.step == t and np.linalg.norm(sol.env_forces[e]) > 1e-9)
+            ground = tuple(ContactForce(gc.point, tuple(sol.ground_forces[g]))
+                           for g, gc in enumerate(problem.ground)
+                           if gc.step == t and np.linalg.norm(sol.ground_forces[g]) > 1e-12)
+            self.contacts[offset + t] = StepContacts(fingers, tuple(sol.s[:, i]), env, ground)
+
+
+def plan_from_trajectory(scenario: Scenario, trajectory: Trajectory | None, status: str,
+                         message: str, stats: dict, node_path: tuple[int, ...]) -> Plan:
+    """The plan file of a search outcome (steps only when solved)."""
+    shape = scenario.object
+    steps: tuple[Step, ...] = ()
+    if trajectory is not None and status == "solved":
+        dt = scenario.planner.dt
+        steps = tuple(
+            Step(t=round(i * dt, 9), pose=(float(p[0]), float(p[1]), float(p[2])),
+                 fingers=c.fingers, environment_forces=c.environment, ground_forces=c.ground)
+            for i, (p, c) in enumerate(zip(trajectory.poses, trajectory.contacts, strict=True))
+            if c is not None)
+    return Plan(
+        scenario=scenario.name, status=status, plane=scenario.plane,  # type: ignore[arg-type]
+        dt=scenario.planner.dt, gravity=scenario.gravity,
+        object=PlanObject(shape.vertices, shape.com, shape.mass, shape.inertia),
+        boundary=scenario.environment.boundary, obstacles=scenario.environment.obstacles,
+        friction_finger=scenario.friction.finger,
+        friction_environment=scenario.friction.environment,
+        friction_ground=scenario.friction.ground if scenario.plane == "traversal" else None,
+        start=scenario.start.as_tuple(), goal=scenario.goal.as_tuple(), steps=steps,
+        message=message, stats=stats, node_path=node_path,
+    )
