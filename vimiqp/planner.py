@@ -223,6 +223,8 @@ def _solve_range(search: _Search, first: int, stop: int, cost: bool) -> bool:
                             boundary=boundary, with_cost=cost)
     result = solve_cto(problem, min(search.remaining(), o.cto_time_limit), o.solver)
     search.cto_calls += 1
+    log.debug("contact optimisation of steps %d..%d: %s in %.2f s", first, stop - 1,
+              result.status, result.build_time + result.solve_time)
     search.cto_build += result.build_time
     search.cto_solve += result.solve_time
     if result.status != "feasible" or result.solution is None:

@@ -53,10 +53,14 @@ def halfplanes_of(polygon: Polygon) -> HalfPlanes:
 
 def world_pieces(scenario: Scenario, workspace: Polygon, finger_radius: float
                  ) -> tuple[HalfPlanes, ...]:
-    """Convex pieces of the finger's free space inside ``workspace`` (world frame)."""
+    """Convex pieces of the finger's free space that reach into ``workspace`` (world frame).
+
+    The pieces are cut from the whole free space, not from its part in the workspace, so
+    that consecutive (incremental) solves see the same pieces: a finger that moved from
+    one piece to the next in one solve can do so again in the next."""
     free = free_space(scenario.environment).buffer(-finger_radius, join_style="mitre")
-    free = free.intersection(workspace)
-    pieces = [p for p in convex_pieces(free) if p.area > 1e-10]
+    pieces = [p for p in convex_pieces(free)
+              if p.area > 1e-10 and p.intersection(workspace).area > 1e-10]
     if not pieces:
         raise GeometryError("the fingers have no free space near the object")
     return tuple(halfplanes_of(p) for p in pieces)

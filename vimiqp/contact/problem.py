@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from shapely.geometry import MultiPoint
 
 from vimiqp.contact.environment import EnvContact, GroundContact, detect_contacts, ground_contacts
 from vimiqp.contact.freespace import HalfPlanes, object_pieces, workspace_box, world_pieces
@@ -94,6 +95,10 @@ def build_problem(scenario: Scenario, poses: np.ndarray, options: PlannerOptions
     tangent = (b - a) / length[..., None]
     normal = np.stack([-tangent[..., 1], tangent[..., 0]], axis=-1)
     ws = workspace_box(scenario, poses, options.finger_reach)
+    if boundary is not None:
+        # the fingers must be able to start where the previous solve left them
+        pts = np.vstack([boundary.positions, boundary.positions_before])
+        ws = ws.union(MultiPoint(pts).buffer(0.01)).envelope
     mu = scenario.friction.finger
     return CtoProblem(
         poses=poses, first_step=first_step, dt=options.dt, mass=shape.mass,
