@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
+import numpy as np
 import pyomo.environ as pyo
 from pyomo.opt import TerminationCondition as LegacyTC
 
@@ -81,6 +82,7 @@ class SolverSession:
                      ) -> tuple[Status, float | None, float | None]:
         from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
 
+        self._drop_stale_hessian()
         res = self._solver.solve(self.model, time_limit=time_limit, rel_gap=rel_gap,
                                  load_solutions=False,
                                  raise_exception_on_nonoptimal_result=False,
@@ -102,6 +104,21 @@ class SolverSession:
         if has:
             return "feasible", objective, bound
         raise SolverError(f"highs ended with {tc.name}")
+
+    def _drop_stale_hessian(self) -> None:
+        """Clear HiGHS's Hessian when the active objective is linear. pyomo's persistent
+        HiGHS (6.10) passes a Hessian only when the new objective has quadratic terms, so
+        after a QP the next MILP master would silently keep the old squares."""
+        highs = getattr(self._solver, "_solver_model", None)
+        if highs is None or highs.getHessianNumNz() == 0:
+            return
+        if _objective(self.model).expr.polynomial_degree() in (0, 1):
+            import highspy  # present whenever a HiGHS model exists
+
+            dim = highs.getNumCol()
+            highs.passHessian(dim, 0, highspy.HessianFormat.kTriangular,
+                              np.zeros(dim, dtype=np.int32), np.zeros(0, dtype=np.int32),
+                              np.zeros(0, dtype=np.double))
 
     def _solve_legacy(self, time_limit: float, rel_gap: float
                       ) -> tuple[Status, float | None, float | None]:

@@ -21,6 +21,7 @@ import pyomo.environ as pyo
 from vimiqp.contact.decode import ContactSolution, decode, residuals
 from vimiqp.contact.model import build_model
 from vimiqp.contact.problem import CtoProblem
+from vimiqp.errors import SolverError
 from vimiqp.solver import SolveOutcome, SolverSession, model_size
 
 log = logging.getLogger(__name__)
@@ -134,7 +135,7 @@ def _polish(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa
                 m.exact.add(sum(m.wk[c, t, k] for k in m.K) == m.s[c, t] * g)
         if P.with_cost:
             _set_quadratic_objective(m, P)
-        outcome = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
+        outcome = _solve_qp(m, session, deadline)
         _unfix(fixed, integral=False)
         m.del_component(m.exact)
         if outcome.has_solution:
@@ -194,7 +195,7 @@ def _outer_approximation(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSes
         _add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
         _fix(binaries, integral=True)
         _set_quadratic_objective(m, P)
-        upper = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
+        upper = _solve_qp(m, session, deadline)
         if upper.has_solution:
             value = _cost_value(m, P)
             _add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
@@ -211,6 +212,21 @@ def _outer_approximation(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSes
         return (last or SolveOutcome("time_limit", None, None, 0.0)), None
     _restore(m, best_values)
     return SolveOutcome("feasible", best_value, bound, 0.0), bound
+
+
+def _solve_qp(m: pyo.ConcreteModel, session: SolverSession, deadline: float) -> SolveOutcome:
+    """Solve with binaries fixed. HiGHS's active-set QP solver sometimes ends in "Solve
+    error" (optimal but with ~1e-5 primal infeasibility, cf. ERGO-Code/HiGHS#2973); then
+    the LP with the outer-approximation objective is solved instead: its point is just
+    as feasible, and the caller evaluates its true J."""
+    try:
+        return session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
+    except SolverError as exc:
+        if not hasattr(m, "qp_objective"):
+            raise
+        log.warning("QP with binaries fixed failed (%s); solving its linearisation", exc)
+    _restore_linear_objective(m)
+    return session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
 
 
 def _snapshot(m: pyo.ConcreteModel) -> dict[int, float | None]:
