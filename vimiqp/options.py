@@ -43,6 +43,7 @@ class PlannerOptions:
     weight_force: float = 1.0  # J: squared finger forces
     weight_acceleration: float = 1e-3  # J: squared finger accelerations
     weight_margin: float = 0.1  # J: friction-cone robustness margin beta (Fig. 6)
+    torque_tolerance: float = 0.04  # unpolished envelope torque error kept, x m g radius
     exact_polish: bool = True  # re-solve with contact points fixed so torques are exact
     oa_iterations: int = 20  # outer-approximation rounds of the final (cost) solve
     incremental: bool = True  # solve only a window of recent steps plus the new motion

@@ -227,6 +227,12 @@ def _solve_range(search: _Search, first: int, stop: int, cost: bool) -> bool:
               result.status, result.build_time + result.solve_time)
     search.cto_build += result.build_time
     search.cto_solve += result.solve_time
+    if result.status == "feasible" and not _exact_enough(search, result):
+        if cost:  # the cost polish failed: settle for an exact feasible solution
+            log.debug("final cost solve not exact; solving for feasibility instead")
+            return _solve_range(search, first, stop, cost=False)
+        search.failures["contact optimisation inexact"] += 1
+        return False
     if result.status != "feasible" or result.solution is None:
         search.failures["contact optimisation " + result.status] += 1
         return False
@@ -234,6 +240,17 @@ def _solve_range(search: _Search, first: int, stop: int, cost: bool) -> bool:
     if cost:
         search.final = result
     return True
+
+
+def _exact_enough(search: _Search, result: CtoResult) -> bool:
+    """Polished solutions are exact; an envelope solution is kept only if its exact
+    torque residual is well inside what `verify` accepts (plan-format rule 5)."""
+    if result.polished:
+        return True
+    shape = search.scenario.object
+    scale = shape.mass * 9.81 * shape.radius
+    residual = result.torque_residual if result.torque_residual is not None else float("inf")
+    return residual <= search.options.torque_tolerance * scale
 
 
 def _report(search: _Search, i: int, j: int, attempt: int) -> None:

@@ -72,7 +72,8 @@ def protruding_corners(scenario: Scenario) -> list[np.ndarray]:
         n = len(pts)
         for i in range(n):
             prev, cur, nxt = pts[i - 1], pts[i], pts[(i + 1) % n]
-            turn = np.cross(cur - prev, nxt - cur)
+            a, b = cur - prev, nxt - cur
+            turn = a[0] * b[1] - a[1] * b[0]
             # A right turn of the CCW free-space boundary is a corner of solid material.
             if side * turn < -1e-12:
                 corners.append(cur)
