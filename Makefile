@@ -5,7 +5,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
-.PHONY: install plan test lint scenarios regression-update bench roadmap-bench clean
+.PHONY: install plan test lint scenarios roadmap-bench cto-bench clean
 
 install: $(STAMP)
 
@@ -25,17 +25,15 @@ lint: install
 	$(BIN)/ruff check vimiqp tests benchmarks
 	$(BIN)/mypy vimiqp
 
+# Plans every scenario in turn (a parallel `vimiqp batch` is not built yet).
 scenarios: install
-	$(BIN)/vimiqp batch scenarios/*.yaml
-
-regression-update: install
-	$(BIN)/python -m tests.regression.update_baseline
-
-bench: install
-	$(BIN)/vimiqp bench
+	@for f in scenarios/*.yaml; do $(BIN)/vimiqp plan $$f -q || true; done
 
 roadmap-bench: install
 	$(BIN)/python benchmarks/roadmap_bench.py
+
+cto-bench: install
+	$(BIN)/python benchmarks/cto_bench.py
 
 clean:
 	rm -rf $(VENV) outputs/*/ .pytest_cache .mypy_cache .ruff_cache
