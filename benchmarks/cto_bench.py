@@ -1,0 +1,117 @@
+"""Contact-trajectory optimisation (Sec. IV-C) build and solve times on the peg object.
+
+Run: ``.venv/bin/python benchmarks/cto_bench.py [RUNS] [STEPS ...]``. The 0.2 x 0.6 peg of
+scenarios/peg.yaml is carried through the air (never touching floor or ceiling), drifting
+left by 0.3 m and turning by up to 10 degrees, with 2 fingers; feasibility calls, the
+median of RUNS (default 3) per length, time limit 120 s per call; then one final-cost call
+at 20 steps. Each HiGHS call is timed and labelled by phase: the one-piece ("coarse")
+MILP, the exact polish LPs, and the full ``mccormick_segments`` MILP when the polish fails.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import platform
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import highspy
+import numpy as np
+
+import vimiqp.contact.optimise as optimise
+from vimiqp.contact import build_problem, solve_cto
+from vimiqp.scenario import Scenario, load_scenario
+from vimiqp.solver import SolveOutcome, SolverSession
+
+PEG = Path(__file__).resolve().parents[1] / "scenarios" / "peg.yaml"
+TIME_LIMIT = 120.0
+
+
+class TimedSession(SolverSession):
+    """A SolverSession that records (number of binaries, seconds) of every solve."""
+
+    log: list[tuple[str, float]] = []  # noqa: RUF012 - one benchmark process, read after each call
+
+    def solve(self, time_limit: float, rel_gap: float = 1e-4) -> SolveOutcome:
+        out = super().solve(time_limit, rel_gap)
+        free_bins = sum(1 for v in self.model.component_data_objects()
+                        if getattr(v, "is_binary", lambda: False)() and not v.fixed)
+        pieces = len(self.model.K)
+        kind = ("polish" if free_bins == 0 else
+                "coarse MILP" if pieces == 1 else f"{pieces}-piece MILP")
+        TimedSession.log.append((kind, out.seconds))
+        return out
+
+
+def cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def carry(steps: int) -> np.ndarray:
+    """Poses (steps x 3) of the peg lifted 2 cm, drifting left and turning (radians)."""
+    u = np.linspace(0.0, 1.0, steps)
+    return np.stack([0.1 - 0.3 * u, 0.32 + 0.01 * np.sin(math.pi * u),
+                     math.radians(10.0) * np.sin(math.pi * u / 2)], axis=1)
+
+
+def one_call(scenario: Scenario, steps: int, with_cost: bool) -> dict[str, object]:
+    problem = build_problem(scenario, carry(steps), scenario.planner, with_cost=with_cost)
+    TimedSession.log = []
+    t0 = time.perf_counter()
+    result = solve_cto(problem, TIME_LIMIT)
+    wall = time.perf_counter() - t0
+    phases: dict[str, float] = {}
+    for kind, sec in TimedSession.log:
+        phases[kind] = phases.get(kind, 0.0) + sec
+    return {"status": result.status, "wall": wall, "build": result.build_time,
+            "solver": sum(phases.values()), "phases": phases, "size": result.size,
+            "polished": result.polished, "gap": result.gap, "objective": result.objective,
+            "torque": result.torque_residual}
+
+
+def row(steps: int, calls: list[dict[str, object]]) -> str:
+    def med(key: str) -> float:
+        return statistics.median(float(c[key]) for c in calls)  # type: ignore[arg-type]
+
+    size = calls[-1]["size"]
+    statuses = ",".join(sorted({str(c["status"]) for c in calls}))
+    phase_names = sorted({k for c in calls for k in c["phases"]})  # type: ignore[attr-defined]
+    phases = " ".join(f"{k} {statistics.median(c['phases'].get(k, 0.0) for c in calls):.3f}"  # type: ignore[attr-defined]
+                      for k in phase_names)
+    return (f"| {steps} | {size.get('variables')} | {size.get('binaries')} | "  # type: ignore[attr-defined]
+            f"{size.get('constraints')} | {statuses} | {med('wall'):.3f} | {med('build'):.3f} | "  # type: ignore[attr-defined]
+            f"{med('solver'):.3f} | {phases} | {sum(bool(c['polished']) for c in calls)}/"
+            f"{len(calls)} |")
+
+
+def main(runs: int, lengths: list[int]) -> None:
+    optimise.SolverSession = TimedSession  # type: ignore[misc]
+    scenario = load_scenario(PEG)
+    print(f"machine: {os.cpu_count()} cores, {cpu_model()}; Python "
+          f"{platform.python_version()}, HiGHS {highspy.Highs().version()}")
+    print(f"peg object, 2 fingers, mccormick_segments={scenario.planner.mccormick_segments}, "
+          f"median of {runs}, time limit {TIME_LIMIT:.0f} s (size of the last model solved)")
+    print("| steps | vars | bins | cons | status | wall s | build s | solver s | "
+          "solver s by phase | polished |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for steps in lengths:
+        calls = [one_call(scenario, steps, with_cost=False) for _ in range(runs)]
+        print(row(steps, calls), flush=True)
+    cost = one_call(scenario, 20, with_cost=True)
+    print(f"final cost, 20 steps: {cost['status']}, wall {cost['wall']:.2f} s, objective "
+          f"{cost['objective']}, gap {cost['gap']}, polished {cost['polished']}, torque "
+          f"residual {cost['torque']}, phases {cost['phases']}")
+
+
+if __name__ == "__main__":
+    args = [int(a) for a in sys.argv[1:]]
+    main(args[0] if args else 3, args[1:] or [10, 20, 40, 80])
