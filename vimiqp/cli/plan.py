@@ -2,21 +2,18 @@
 
 from __future__ import annotations
 
-import dataclasses
 import time
 from pathlib import Path
 from typing import Any
 
 import click
-import numpy as np
 from rich.live import Live
 from rich.text import Text
 
+from vimiqp.batch import PlanOutcome, plan_to_folder
 from vimiqp.cli.common import EXIT_NO_PLAN, fail, output_dir, reports_errors, setup_logging, stderr
-from vimiqp.planfile import Plan, write_plan
-from vimiqp.planner import plan as run_planner
+from vimiqp.planfile import Plan
 from vimiqp.scenario import load_scenario
-from vimiqp.verify import verify_plan
 
 
 @click.command("plan")
@@ -41,23 +38,18 @@ def plan(file: str, out: str | None, seed: int | None, time_limit: float | None,
     scenario = load_scenario(file)
     options = scenario.planner.with_overrides(seed=seed, time_limit=time_limit, solver=solver,
                                               incremental=False if full else None)
-    result = _plan_with_progress(scenario, options, quiet)
-    verification = verify_plan(result, scenario)
-    result = dataclasses.replace(result, stats=result.stats | {
-        "verification": verification.as_dict()})
     folder = output_dir(out, scenario.name)
-    path = write_plan(result, folder / "plan.json")
-    if not no_render:
-        _render(result, folder)
-    click.echo(_summary(result, path, verification.passed))
+    outcome = _plan_with_progress(scenario, options, folder, not no_render, quiet)
+    result = outcome.plan
+    click.echo(_summary(result, outcome.path, outcome.verification.passed))
     if result.status != "solved":
         fail(f"{scenario.name}: {result.status}: {result.message}", EXIT_NO_PLAN)
 
 
-def _plan_with_progress(scenario: Any, options: Any, quiet: bool) -> Plan:
-    rng = np.random.default_rng(options.seed)
+def _plan_with_progress(scenario: Any, options: Any, folder: Path, render: bool,
+                        quiet: bool) -> PlanOutcome:
     if quiet or not stderr.is_terminal:
-        return run_planner(scenario, options, rng)
+        return plan_to_folder(scenario, options, folder, render)
     started = time.perf_counter()
     with Live(Text("planning ..."), console=stderr, transient=True) as live:
         def progress(event: dict[str, Any]) -> None:
@@ -65,15 +57,7 @@ def _plan_with_progress(scenario: Any, options: Any, quiet: bool) -> Plan:
                 f"{scenario.name}: region {event['region']}  steps {event['steps']}  "
                 f"edges tried {event['edges_tried']}  contact calls {event['cto_calls']}  "
                 f"{time.perf_counter() - started:.1f} s"))
-        return run_planner(scenario, options, rng, progress)
-
-
-def _render(result: Plan, folder: Path) -> None:
-    from vimiqp.render.animation import draw_animation  # matplotlib only when drawing
-    from vimiqp.render.plan import draw_storyboard
-
-    draw_storyboard(result, folder / "plan.png")
-    draw_animation(result, folder / "plan.gif")
+        return plan_to_folder(scenario, options, folder, render, progress)
 
 
 def _summary(result: Plan, path: Path, verified: bool) -> str:
@@ -88,4 +72,17 @@ def _summary(result: Plan, path: Path, verified: bool) -> str:
         f"  verify: {'pass' if verified else 'FAIL'}",
         f"  plan: {path}",
     ]
+    if result.status != "solved":
+        lines.insert(2, "  " + _explored(s))
     return "\n".join(lines)
+
+
+def _explored(stats: dict[str, Any]) -> str:
+    """What the search tried before giving up (issue 6: a failure says why)."""
+    if "edges_tried" not in stats:  # no_path: the roadmap alone decided
+        return f"explored: the roadmap only ({stats.get('roadmap_nodes', 0)} regions)"
+    rejections = stats.get("rejections") or {}
+    reasons = ", ".join(f"{k} {v}" for k, v in sorted(rejections.items())) or "none"
+    return (f"explored: {stats.get('nodes_explored', 0)} regions, "
+            f"{stats['edges_tried']} edges, {stats.get('samples_tried', 0)} sampled motions; "
+            f"rejected: {reasons}")

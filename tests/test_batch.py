@@ -1,0 +1,126 @@
+"""vimiqp batch: every file gets a row whatever happens to it, and the summary is written.
+
+The scenarios are tiny (a square that only has to stay on the floor, planned in well under a
+second), so what these tests measure is the batch machinery: worker processes, bad files,
+crashing workers, exit statuses and the summary files.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+from pathlib import Path
+
+from click.testing import CliRunner
+
+from vimiqp.batch import BatchJob, BatchRow, exit_status, plan_job, run_batch, write_summary
+from vimiqp.cli.main import cli
+
+REST = """\
+name: {name}
+plane: sagittal
+object:
+  vertices: [[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]
+environment:
+  boundary: [[-1, 0], [1, 0], [1, 1], [-1, 1]]
+start: [0, 0.1, 0]
+goal: [0, 0.1, 0]
+planner:
+  time_limit: 30
+"""
+BROKEN = REST.format(name="broken").replace("environment:", "enviroment:")
+
+
+def _write(folder: Path, name: str, text: str) -> str:
+    path = folder / f"{name}.yaml"
+    path.write_text(text, encoding="utf-8")
+    return str(path)
+
+
+def crash_on_request(job: BatchJob, events: object) -> BatchRow:
+    """A worker function for the tests: dies hard for a file called crash.yaml (as a
+    segfault or an out-of-memory kill would), else plans as the real worker does."""
+    if Path(job.file).stem == "crash":
+        os._exit(3)
+    return plan_job(job, events)
+
+
+def test_broken_file_does_not_stop_the_batch(tmp_path: Path) -> None:
+    """A square resting on the floor is solved and verified beside a file with a typo
+    and a second file of the same name (it would overwrite OUT/rest/); the summary names
+    the bad key; exit 1 because not everything was solved."""
+    files = [_write(tmp_path, "rest", REST.format(name="rest")),
+             _write(tmp_path, "broken", BROKEN),
+             _write(tmp_path, "again", REST.format(name="rest"))]
+    out = tmp_path / "out"
+    result = CliRunner().invoke(cli, ["batch", *files, "--jobs", "2", "--out", str(out),
+                                      "--no-render"])
+    assert result.exit_code == 1, result.output
+    summary = json.loads((out / "summary.json").read_text())
+    rest, broken, again = summary["rows"]  # in the order of the files given
+    assert rest["status"] == "solved" and rest["verified"] is True
+    assert broken["status"] == "bad_input" and "enviroment" in broken["message"]
+    assert again["status"] == "bad_input" and "also the name of" in again["message"]
+    plan = json.loads((out / "rest" / "plan.json").read_text())
+    assert plan["status"] == "solved" and plan["stats"]["verification"]["passed"]
+    with open(out / "summary.csv", newline="", encoding="utf-8") as fh:
+        table = list(csv.DictReader(fh))
+    assert [r["status"] for r in table] == ["solved", "bad_input", "bad_input"]
+    assert summary["counts"] == {"solved": 1, "bad_input": 2}
+    assert "broken: bad_input: " in result.output
+    assert not [p for p in out.rglob(".*")], "temporary files left behind"
+
+
+def test_crashed_worker_is_an_error_row_and_others_finish(tmp_path: Path) -> None:
+    """A worker that dies takes its own scenario down, retried once alone; the pool's
+    other jobs are re-run and solved."""
+    files = [_write(tmp_path, "crash", REST.format(name="crash")),
+             _write(tmp_path, "rest", REST.format(name="rest"))]
+    jobs = [BatchJob(file=f, out=str(tmp_path / "out"), render=False) for f in files]
+    rows = run_batch(jobs, 2, work=crash_on_request)
+    assert [r.status for r in rows] == ["error", "solved"]
+    assert "worker process died" in rows[0].message
+    assert rows[1].verified is True
+
+
+def test_missing_solver_is_an_error_row_naming_it(tmp_path: Path) -> None:
+    path = _write(tmp_path, "move", REST.format(name="move").replace(
+        "goal: [0, 0.1, 0]", "goal: [0.2, 0.1, 0]"))
+    row = plan_job(BatchJob(file=path, out=str(tmp_path), solver="nosuchsolver",
+                            render=False))
+    assert row.status == "error"
+    assert "nosuchsolver" in row.message and "install" in row.message
+
+
+def test_no_readable_file_exits_2_with_a_summary(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    result = CliRunner().invoke(cli, ["batch", str(tmp_path / "missing.yaml"),
+                                      _write(tmp_path, "broken", BROKEN), "--out", str(out)])
+    assert result.exit_code == 2, result.output
+    rows = json.loads((out / "summary.json").read_text())["rows"]
+    assert [r["status"] for r in rows] == ["bad_input", "bad_input"]
+    assert "cannot be read" in rows[0]["message"]
+
+
+def test_exit_status_rules() -> None:
+    solved = BatchRow("a", "a.yaml", "solved", verified=True)
+    unverified = BatchRow("b", "b.yaml", "solved", verified=False)
+    timeout = BatchRow("c", "c.yaml", "timeout", verified=True)
+    bad = BatchRow("d", "d.yaml", "bad_input")
+    assert exit_status([solved, solved]) == 0
+    assert exit_status([solved, unverified]) == 1
+    assert exit_status([solved, timeout]) == 1
+    assert exit_status([solved, bad]) == 1
+    assert exit_status([bad, bad]) == 2
+
+
+def test_summary_csv_round_trips_messages_with_commas(tmp_path: Path) -> None:
+    rows = [BatchRow("a", "a.yaml", "timeout", time_s=3.2, steps=0, cto_calls=7,
+                     message='tried 3 edges, 5 motions (rejected by "collision": 2)')]
+    json_path, csv_path = write_summary(rows, tmp_path, {"jobs": 1})
+    with open(csv_path, newline="", encoding="utf-8") as fh:
+        (back,) = list(csv.DictReader(fh))
+    assert back["message"] == rows[0].message and float(back["time_s"]) == 3.2
+    assert back["gap"] == "" and back["cto_calls"] == "7"
+    assert json.loads(json_path.read_text())["rows"][0]["status"] == "timeout"

@@ -1,0 +1,351 @@
+"""Plan one scenario into its output folder, or many in parallel worker processes.
+
+``plan_to_folder`` is what ``vimiqp plan`` does after reading its options: plan, verify
+independently, record the verification in ``stats.verification``, write ``plan.json``
+atomically and draw the pictures. ``run_batch`` runs it for many scenario files in
+worker processes (spawn/forkserver context, so no solver state is shared by forking):
+each file becomes one ``BatchRow``, whatever happens to it. A bad file is a ``bad_input``
+row, a worker exception an ``error`` row with its one-line message, a worker process that
+dies is retried once alone and then an ``error`` row; the other scenarios go on.
+
+Nothing here prints: progress goes to an ``on_event`` callback, logs to ``logging``.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import io
+import logging
+import multiprocessing
+import os
+import signal
+import tempfile
+import time
+import traceback
+from collections.abc import Callable, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from vimiqp.errors import ScenarioError, VimiqpError
+from vimiqp.options import PlannerOptions
+from vimiqp.planfile import Plan, write_json_atomic, write_plan
+from vimiqp.scenario import Scenario, load_scenario
+from vimiqp.verify import Verification, verify_plan
+
+log = logging.getLogger(__name__)
+
+SUMMARY_FORMAT = "vimiqp.batch/1"
+ROW_STATUSES = ("solved", "no_path", "infeasible", "timeout", "error", "bad_input")
+CSV_COLUMNS = ("scenario", "file", "status", "time_s", "steps", "cto_calls", "gap",
+               "objective", "verified", "message", "plan")
+Event = dict[str, Any]
+OnEvent = Callable[[Event], None]
+TERMINATE_GRACE_S = 3.0  # a worker inside a solver call sees SIGTERM only when it returns
+
+
+@dataclass(frozen=True)
+class PlanOutcome:
+    """One planned scenario: the plan (with ``stats.verification``), its check and file."""
+
+    plan: Plan
+    verification: Verification
+    path: Path
+
+
+@dataclass(frozen=True)
+class BatchJob:
+    """One scenario file to plan; ``None`` options keep the scenario's own values.
+
+    ``time_limit`` is seconds for the whole plan; ``out`` the folder that gets NAME/."""
+
+    file: str
+    out: str = "outputs"
+    seed: int | None = None
+    time_limit: float | None = None
+    solver: str | None = None
+    render: bool = True
+    incremental: bool | None = None
+
+
+@dataclass(frozen=True)
+class BatchRow:
+    """The outcome of one job. ``status`` is a plan status, ``error`` or ``bad_input``;
+    ``time_s`` the planner's own planning time (s); ``verified`` None without a plan."""
+
+    scenario: str
+    file: str
+    status: str
+    time_s: float | None = None
+    steps: int = 0
+    cto_calls: int = 0
+    gap: float | None = None
+    objective: float | None = None
+    verified: bool | None = None
+    message: str = ""
+    plan: str | None = None
+
+    def as_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+def plan_to_folder(scenario: Scenario, options: PlannerOptions, folder: Path, render: bool,
+                   progress: Callable[[dict[str, Any]], None] | None = None) -> PlanOutcome:
+    """Plan, verify, write ``folder/plan.json`` (atomically) and, if ``render``, the
+    storyboard ``plan.png`` and animation ``plan.gif`` (both atomic too)."""
+    from vimiqp.planner import plan as run_planner  # pyomo loads only when planning
+
+    result = run_planner(scenario, options, np.random.default_rng(options.seed), progress)
+    verification = verify_plan(result, scenario)
+    result = dataclasses.replace(result, stats=result.stats | {
+        "verification": verification.as_dict()})
+    path = write_plan(result, folder / "plan.json")
+    if render:
+        from vimiqp.render.animation import draw_animation  # matplotlib only when drawing
+        from vimiqp.render.plan import draw_storyboard
+
+        draw_storyboard(result, folder / "plan.png")
+        draw_animation(result, folder / "plan.gif")
+    return PlanOutcome(result, verification, path)
+
+
+def row_from_outcome(file: str, outcome: PlanOutcome) -> BatchRow:
+    """The summary row of a planned scenario."""
+    result, stats = outcome.plan, outcome.plan.stats
+    final = stats.get("final_cto") or {}
+    return BatchRow(scenario=result.scenario, file=file, status=result.status,
+                    time_s=stats.get("planning_time_s"), steps=len(result.steps),
+                    cto_calls=int(stats.get("cto_calls", 0)), gap=final.get("gap"),
+                    objective=final.get("objective"), verified=outcome.verification.passed,
+                    message=result.message, plan=str(outcome.path))
+
+
+def plan_job(job: BatchJob, events: Any = None) -> BatchRow:
+    """Plan one job (in a worker process); never raises for a scenario's own failure.
+
+    ``events`` is a queue (or None) that gets ``{"file", "kind": "progress", ...}``."""
+    try:
+        scenario = load_scenario(job.file)
+    except ScenarioError as exc:
+        return BatchRow(Path(job.file).stem, job.file, "bad_input", message=str(exc))
+    def progress(event: dict[str, Any]) -> None:
+        if events is not None:
+            events.put({"file": job.file, "kind": "progress", **event})
+    try:
+        options = scenario.planner.with_overrides(
+            seed=job.seed, time_limit=job.time_limit, solver=job.solver,
+            incremental=job.incremental)
+        folder = Path(job.out) / scenario.name
+        folder.mkdir(parents=True, exist_ok=True)
+        return row_from_outcome(job.file, plan_to_folder(scenario, options, folder,
+                                                         job.render, progress))
+    except VimiqpError as exc:
+        return BatchRow(scenario.name, job.file, "error", message=one_line(exc))
+    except Exception as exc:  # a planner bug must cost one row, not the batch
+        log.debug("planning %s crashed:\n%s", job.file, traceback.format_exc())
+        return BatchRow(scenario.name, job.file, "error",
+                        message=f"{type(exc).__name__}: {one_line(exc)}")
+
+
+def one_line(exc: BaseException) -> str:
+    """An exception's message on one line (at most 300 characters)."""
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    return text if len(text) <= 300 else text[:297] + "..."
+
+
+def check_files(files: Sequence[str]) -> tuple[list[BatchRow], list[str]]:
+    """Read every scenario file up front: (bad_input rows, files to plan). Two files with
+    the same scenario name would write the same OUT/NAME/, so the second is refused."""
+    bad: list[BatchRow] = []
+    good: list[str] = []
+    names: dict[str, str] = {}
+    for file in files:
+        try:
+            name = load_scenario(file).name
+        except (ScenarioError, UnicodeDecodeError) as exc:
+            bad.append(BatchRow(Path(file).stem, file, "bad_input", message=one_line(exc)))
+            continue
+        if name in names:
+            bad.append(BatchRow(name, file, "bad_input",
+                                message=f"{file}: name: {name!r} is also the name of "
+                                        f"{names[name]} (both would write the same folder)"))
+            continue
+        names[name] = file
+        good.append(file)
+    return bad, good
+
+
+def run_batch(jobs: Sequence[BatchJob], workers: int, on_event: OnEvent | None = None,
+              work: Callable[[BatchJob, Any], BatchRow] = plan_job) -> list[BatchRow]:
+    """Run every job in ``workers`` processes; one row per job, in the jobs' order.
+
+    ``on_event`` gets ``{"file", "kind": "started" | "progress" | "done", ...}`` in this
+    process ("done" carries the ``row``). A KeyboardInterrupt stops the workers (SIGTERM,
+    then SIGKILL after a grace period) and propagates. ``work`` must be a module-level
+    function (it is pickled into the workers)."""
+    rows: dict[int, BatchRow] = {}
+    lost = _run_pool(list(enumerate(jobs)), workers, on_event, work, rows)
+    for index, job in lost:  # alone in its own pool, so a crash is blamed on its own job
+        for _, dead in _run_pool([(index, job)], 1, on_event, work, rows):
+            rows[index] = BatchRow(Path(dead.file).stem, dead.file, "error",
+                                   message="the worker process died (killed, out of memory "
+                                           "or a crash in native code), twice")
+            _emit(on_event, {"file": dead.file, "kind": "done", "row": rows[index]})
+    return [rows[i] for i in range(len(jobs))]
+
+
+def _run_pool(items: list[tuple[int, BatchJob]], workers: int, on_event: OnEvent | None,
+              work: Callable[[BatchJob, Any], BatchRow], rows: dict[int, BatchRow]
+              ) -> list[tuple[int, BatchJob]]:
+    """Run ``items`` in one pool, filling ``rows``; return the items lost to a dead worker."""
+    ctx = multiprocessing.get_context("spawn")  # no forked copies of solver state
+    lost: list[tuple[int, BatchJob]] = []
+    with ctx.Manager() as manager:  # the manager process ignores SIGINT itself
+        events = manager.Queue()
+        executor = ProcessPoolExecutor(max_workers=max(1, min(workers, len(items))),
+                                       mp_context=ctx, initializer=_init_worker,
+                                       initargs=(logging.getLogger().getEffectiveLevel(),))
+        try:
+            futures = {executor.submit(_run_in_worker, work, job, events): (i, job)
+                       for i, job in items}
+            pending: set[Future[BatchRow]] = set(futures)
+            while pending:
+                done, pending = wait(pending, timeout=0.25, return_when=FIRST_COMPLETED)
+                _drain(events, on_event)
+                for future in done:
+                    index, job = futures[future]
+                    row = _collect(future, job)
+                    if row is None:
+                        lost.append((index, job))
+                        continue
+                    rows[index] = row
+                    _emit(on_event, {"file": job.file, "kind": "done", "row": row})
+            _drain(events, on_event)
+        except BaseException:
+            _stop_workers(executor)
+            raise
+        executor.shutdown(wait=True)
+    return lost
+
+
+def _collect(future: Future[BatchRow], job: BatchJob) -> BatchRow | None:
+    """The row of a finished future; None when its worker process died."""
+    try:
+        return future.result()
+    except BrokenProcessPool:
+        return None
+    except Exception as exc:  # e.g. a result that cannot be pickled back
+        return BatchRow(Path(job.file).stem, job.file, "error",
+                        message=f"{type(exc).__name__}: {one_line(exc)}")
+
+
+def _drain(events: Any, on_event: OnEvent | None) -> None:
+    while True:
+        try:
+            event = events.get_nowait()
+        except Exception:  # queue.Empty, or the manager already gone
+            return
+        _emit(on_event, event)
+
+
+def _emit(on_event: OnEvent | None, event: Event) -> None:
+    if on_event is not None:
+        on_event(event)
+
+
+def _stop_workers(executor: ProcessPoolExecutor) -> None:
+    """SIGTERM every worker (a busy one unwinds, so atomic writes delete their temporary
+    files), then SIGKILL those still alive after the grace period (inside a solver)."""
+    # ProcessPoolExecutor has no public way to stop running calls before Python 3.14.
+    procs = list((getattr(executor, "_processes", None) or {}).values())
+    for proc in procs:
+        proc.terminate()
+    deadline = time.monotonic() + TERMINATE_GRACE_S
+    for proc in procs:
+        proc.join(max(0.0, deadline - time.monotonic()))
+        if proc.is_alive():
+            proc.kill()
+            proc.join(1.0)
+    executor.shutdown(wait=False, cancel_futures=True)
+
+
+class _Terminated(BaseException):
+    """SIGTERM in a busy worker: unwinds the stack (not an Exception, so nothing catches it)."""
+
+
+def _init_worker(log_level: int) -> None:
+    """Worker set-up: Ctrl-C is the parent's to handle; SIGTERM ends an idle worker."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, _exit_now)
+    logging.basicConfig(level=max(log_level, logging.WARNING),
+                        format="%(processName)s %(name)s: %(message)s")
+    for noisy in ("pyomo", "matplotlib", "PIL"):
+        logging.getLogger(noisy).setLevel(logging.ERROR)
+
+
+def _exit_now(signum: int, frame: Any) -> None:
+    os._exit(128 + signum)
+
+
+def _raise_terminated(signum: int, frame: Any) -> None:
+    raise _Terminated
+
+
+def _run_in_worker(work: Callable[[BatchJob, Any], BatchRow], job: BatchJob,
+                   events: Any) -> BatchRow:
+    signal.signal(signal.SIGTERM, _raise_terminated)
+    try:
+        events.put({"file": job.file, "kind": "started"})
+        return work(job, events)
+    except _Terminated:
+        os._exit(128 + signal.SIGTERM)
+    finally:
+        signal.signal(signal.SIGTERM, _exit_now)
+
+
+def exit_status(rows: Sequence[BatchRow]) -> int:
+    """0 if every scenario is solved and verified, 2 if no file could be read, else 1."""
+    if rows and all(r.status == "solved" and r.verified for r in rows):
+        return 0
+    if all(r.status == "bad_input" for r in rows):
+        return 2
+    return 1
+
+
+def summary_dict(rows: Sequence[BatchRow], settings: dict[str, Any]) -> dict[str, Any]:
+    """The JSON of ``summary.json``: the batch's settings, status counts and rows."""
+    counts = {s: sum(r.status == s for r in rows) for s in ROW_STATUSES}
+    return {"format": SUMMARY_FORMAT, "settings": settings,
+            "counts": {k: v for k, v in counts.items() if v},
+            "rows": [r.as_dict() for r in rows]}
+
+
+def write_summary(rows: Sequence[BatchRow], folder: Path,
+                  settings: dict[str, Any]) -> tuple[Path, Path]:
+    """Write ``folder/summary.json`` and ``folder/summary.csv``, each atomically."""
+    json_path = write_json_atomic(summary_dict(rows, settings), folder / "summary.json")
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=CSV_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: "" if v is None else v for k, v in row.as_dict().items()})
+    return json_path, write_text_atomic(buffer.getvalue(), folder / "summary.csv")
+
+
+def write_text_atomic(text: str, path: Path) -> Path:
+    """Write ``text`` so that a reader never sees a half-written file (temp, then rename)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
