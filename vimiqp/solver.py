@@ -160,7 +160,8 @@ def _highs() -> Any:
     try:
         from pyomo.contrib.solver.solvers.highs import Highs
     except ImportError as exc:  # pragma: no cover - depends on the pyomo version
-        raise SolverError(f"pyomo has no HiGHS interface ({exc}); pip install 'pyomo>=6.9'") from exc
+        raise SolverError(f"pyomo has no HiGHS interface ({exc}); "
+                          "pip install 'pyomo>=6.9'") from exc
     solver = Highs()
     if not solver.available():
         raise SolverError("HiGHS is not installed: pip install highspy")
