@@ -5,7 +5,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
-.PHONY: install plan test lint scenarios roadmap-bench cto-bench clean
+.PHONY: install plan test lint scenarios regression-update roadmap-bench cto-bench clean
 
 install: $(STAMP)
 
@@ -25,9 +25,14 @@ lint: install
 	$(BIN)/ruff check vimiqp tests benchmarks
 	$(BIN)/mypy vimiqp
 
-# Plans every scenario in turn (a parallel `vimiqp batch` is not built yet).
+# Plans every scenario in parallel: outputs/NAME/plan.{json,png,gif}, outputs/summary.{json,csv}.
+# Exits non-zero while any scenario is not solved and verified.
 scenarios: install
-	@for f in scenarios/*.yaml; do $(BIN)/vimiqp plan $$f -q || true; done
+	$(BIN)/vimiqp batch scenarios/*.yaml
+
+# Re-plans every scenario and rewrites tests/regression/baseline.json (review the diff).
+regression-update: install
+	$(BIN)/python -m tests.regression.update_baseline
 
 roadmap-bench: install
 	$(BIN)/python benchmarks/roadmap_bench.py

@@ -28,7 +28,7 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -271,7 +271,8 @@ def _stop_workers(executor: ProcessPoolExecutor) -> None:
         if proc.is_alive():
             proc.kill()
             proc.join(1.0)
-    executor.shutdown(wait=False, cancel_futures=True)
+    # The workers are gone: waiting lets the executor close its queues (no leaked semaphores).
+    executor.shutdown(wait=True, cancel_futures=True)
 
 
 class _Terminated(BaseException):
@@ -289,10 +290,20 @@ def _init_worker(log_level: int) -> None:
 
 
 def _exit_now(signum: int, frame: Any) -> None:
-    os._exit(128 + signum)
+    _leave(128 + signum)
+
+
+def _leave(code: int) -> NoReturn:
+    """End the worker now, but run multiprocessing's finalizers first: importing pyomo
+    creates a named semaphore, and skipping its cleanup makes the resource tracker warn."""
+    from multiprocessing import util
+
+    util._exit_function()  # type: ignore[attr-defined]
+    os._exit(code)
 
 
 def _raise_terminated(signum: int, frame: Any) -> None:
+    logging.disable(logging.CRITICAL)  # libraries log their unwinding; the worker is ending
     raise _Terminated
 
 
@@ -303,7 +314,7 @@ def _run_in_worker(work: Callable[[BatchJob, Any], BatchRow], job: BatchJob,
         events.put({"file": job.file, "kind": "started"})
         return work(job, events)
     except _Terminated:
-        os._exit(128 + signal.SIGTERM)
+        _leave(128 + signal.SIGTERM)
     finally:
         signal.signal(signal.SIGTERM, _exit_now)
 

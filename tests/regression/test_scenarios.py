@@ -1,0 +1,83 @@
+"""CI regression over the shipped scenarios: each keeps the outcome stored in baseline.json.
+
+Every scenario is planned once per session (two worker processes, no pictures), with the
+time limit its baseline entry records. Against the baseline: the status is the same; a
+`solved` plan passes the independent verifier (with its scenario) and its steps, contact
+calls and final objective stay within the tolerances stated in baseline.json. Wall-clock
+time is never checked. After a deliberate change, ``make regression-update`` rewrites the
+baseline and the diff shows what changed.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from vimiqp.batch import BatchRow
+from vimiqp.planfile import read_plan
+from vimiqp.scenario import load_scenario
+from vimiqp.verify import verify_plan
+
+from .update_baseline import BASELINE, FORMAT, run, scenario_files
+
+pytestmark = pytest.mark.slow
+
+
+def _baseline() -> dict[str, Any]:
+    data = json.loads(BASELINE.read_text(encoding="utf-8"))
+    assert data["format"] == FORMAT
+    return data
+
+
+@pytest.fixture(scope="module")
+def outcomes(tmp_path_factory: pytest.TempPathFactory) -> dict[str, BatchRow]:
+    """Plan every scenario once: file stem -> summary row."""
+    entries = _baseline()["scenarios"]
+    files = [f for f in scenario_files() if f.stem in entries]
+    limits = {f.stem: float(entries[f.stem]["time_limit_s"]) for f in files}
+    rows = run(files, limits, tmp_path_factory.mktemp("regression"))
+    return {f.stem: r for f, r in zip(files, rows, strict=True)}
+
+
+def test_every_scenario_has_a_baseline() -> None:
+    """A new scenario file must come with its baseline entry (make regression-update)."""
+    assert sorted(f.stem for f in scenario_files()) == sorted(_baseline()["scenarios"])
+
+
+def _within(found: float, expected: float, tol: dict[str, float]) -> bool:
+    return abs(found - expected) <= max(tol["rel"] * abs(expected), tol["abs"])
+
+
+@pytest.mark.parametrize("stem", sorted(_baseline()["scenarios"]))
+def test_status_matches_baseline(outcomes: dict[str, BatchRow], stem: str) -> None:
+    expected = _baseline()["scenarios"][stem]
+    row = outcomes[stem]
+    assert row.status == expected["status"], f"{stem}: {row.status}: {row.message}"
+
+
+@pytest.mark.parametrize("stem", sorted(stem for stem, e in _baseline()["scenarios"].items()
+                                        if e["status"] == "solved"))
+def test_solved_plan_is_verified_and_close_to_baseline(outcomes: dict[str, BatchRow],
+                                                       stem: str) -> None:
+    """Reached the goal, passes every physics rule, and took about as many steps and
+    contact solves, at about the same final cost, as the baseline."""
+    base = _baseline()
+    expected, tol = base["scenarios"][stem], base["tolerances"]
+    row = outcomes[stem]
+    assert row.status == "solved", f"{stem}: {row.status}: {row.message}"
+    assert row.plan is not None
+    plan = read_plan(row.plan)
+    scenario = load_scenario(Path(row.file))
+    assert plan.steps[-1].pose == pytest.approx(scenario.goal.as_tuple(), abs=1e-6)
+    verification = verify_plan(plan, scenario)
+    assert verification.passed, [c.as_dict() for c in verification.failures]
+    assert _within(row.steps, expected["steps"], tol["steps"]), (row.steps, expected["steps"])
+    assert _within(row.cto_calls, expected["cto_calls"], tol["cto_calls"]), \
+        (row.cto_calls, expected["cto_calls"])
+    if expected["objective"] is not None:
+        assert row.objective is not None
+        assert _within(row.objective, expected["objective"], tol["objective"]), \
+            (row.objective, expected["objective"])

@@ -1,0 +1,90 @@
+"""Rewrite tests/regression/baseline.json from a fresh run of every scenario in scenarios/.
+
+Run it (``make regression-update``) after a deliberate change to the planner: the diff of
+baseline.json then shows in review what the change did to each paper task.
+
+A scenario is planned with ``DISCOVERY_LIMIT_S``; its status, steps, contact calls and
+final objective are recorded with the time limit the regression test will give it:
+``DISCOVERY_LIMIT_S`` when it finished (solved, no_path, infeasible), ``TIMEOUT_LIMIT_S``
+when it timed out (the search is seeded, so a plan that does not finish in 60 s does not
+finish in 20 s either, and CI does not spend a minute to learn that again).
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from vimiqp.batch import BatchJob, BatchRow, run_batch
+from vimiqp.planfile import write_json_atomic
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENARIOS = ROOT / "scenarios"
+BASELINE = Path(__file__).resolve().parent / "baseline.json"
+FORMAT = "vimiqp.regression/1"
+SEED = 0
+WORKERS = 2  # CI machines have 2 cores: two plans at a time halve the wall time
+DISCOVERY_LIMIT_S = 60.0
+TIMEOUT_LIMIT_S = 20.0
+# Stated tolerances of the comparison (tests/regression/test_scenarios.py):
+# a count may differ by the larger of `rel` x baseline and `abs`.
+TOLERANCES: dict[str, dict[str, float]] = {
+    "steps": {"rel": 0.5, "abs": 10},
+    "cto_calls": {"rel": 0.5, "abs": 10},
+    "objective": {"rel": 0.5, "abs": 1e-3},
+}
+
+
+def scenario_files() -> list[Path]:
+    """Every shipped scenario, sorted by file name."""
+    return sorted(SCENARIOS.glob("*.yaml"))
+
+
+def run(files: list[Path], limits: dict[str, float], out: Path) -> list[BatchRow]:
+    """Plan ``files`` (no pictures) with the time limit of each file's stem (seconds)."""
+    jobs = [BatchJob(file=str(f), out=str(out), seed=SEED, time_limit=limits[f.stem],
+                     render=False) for f in files]
+    # Longest limits first, so two workers finish together rather than one idling.
+    order = sorted(range(len(jobs)), key=lambda i: -limits[files[i].stem])
+    rows = run_batch([jobs[i] for i in order], WORKERS)
+    by_file = {r.file: r for r in rows}
+    return [by_file[j.file] for j in jobs]
+
+
+def baseline_from_rows(files: list[Path], rows: list[BatchRow]) -> dict[str, Any]:
+    """The baseline: per file stem, the expected outcome and the limit it is checked with."""
+    entries = {}
+    for f, r in zip(files, rows, strict=True):
+        entries[f.stem] = {
+            "scenario": r.scenario, "status": r.status,
+            "time_limit_s": TIMEOUT_LIMIT_S if r.status == "timeout" else DISCOVERY_LIMIT_S,
+            "steps": r.steps, "cto_calls": r.cto_calls, "objective": r.objective,
+            "verified": r.verified, "measured_time_s": r.time_s, "message": r.message}
+    return {"format": FORMAT, "seed": SEED, "workers": WORKERS, "tolerances": TOLERANCES,
+            "note": "measured_time_s is for information only; the test never checks time",
+            "scenarios": entries}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=None,
+                        help="where the plans go (default: a temporary folder)")
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.WARNING)
+    files = scenario_files()
+    with tempfile.TemporaryDirectory() as tmp:
+        rows = run(files, {f.stem: DISCOVERY_LIMIT_S for f in files}, args.out or Path(tmp))
+    write_json_atomic(baseline_from_rows(files, rows), BASELINE)
+    for f, r in zip(files, rows, strict=True):
+        print(f"{f.name}: {r.status} steps {r.steps} contact calls {r.cto_calls} "
+              f"({r.time_s or 0:.1f} s) {r.message}")
+    print(f"wrote {BASELINE}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,197 @@
+"""Reliability (issue 6): interrupts, time limits, missing solvers, failure reports, and
+the planner on random worlds.
+
+The interrupt tests run the real command in a subprocess in its own process group and
+send SIGINT to the whole group, as a terminal's Ctrl-C does (workers included).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from vimiqp.cli.main import cli
+from vimiqp.geometry.polygons import centroid, counter_clockwise
+from vimiqp.planfile import STATUSES
+from vimiqp.planner import plan
+from vimiqp.scenario import Environment, Fingers, ObjectShape, Pose, Scenario
+from vimiqp.verify import verify_plan
+
+ROOT = Path(__file__).resolve().parent.parent
+VIMIQP = Path(sys.executable).with_name("vimiqp")
+HARD = ROOT / "scenarios" / "block-pivot.yaml"  # times out at 90 s: still planning when hit
+
+
+def _interrupt(args: list[str], after_s: float) -> subprocess.CompletedProcess[str]:
+    """Run ``vimiqp ARGS``, send SIGINT to its process group after ``after_s`` seconds."""
+    proc = subprocess.Popen(
+        [str(VIMIQP), *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        start_new_session=True, cwd=ROOT,
+        # a shell without job control starts background jobs with SIGINT ignored
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    time.sleep(after_s)
+    os.killpg(proc.pid, signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    _wait_group_gone(proc.pid)
+    return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
+
+
+def _wait_group_gone(pgid: int, patience_s: float = 10.0) -> None:
+    """Every process of the group (workers, manager, resource tracker) has ended."""
+    deadline = time.monotonic() + patience_s
+    while time.monotonic() < deadline:
+        try:
+            os.killpg(pgid, 0)
+        except ProcessLookupError:
+            return
+        time.sleep(0.2)
+    pytest.fail(f"processes of group {pgid} still alive after the interrupt")
+
+
+def _files(folder: Path) -> list[str]:
+    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file())
+
+
+def test_ctrl_c_during_plan_exits_130_and_writes_nothing(tmp_path: Path) -> None:
+    done = _interrupt(["plan", str(HARD), "--out", str(tmp_path)], after_s=4.0)
+    assert done.returncode == 130, done.stderr
+    assert "Traceback" not in done.stderr
+    assert done.stderr.strip().splitlines()[-1] == "vimiqp: interrupted"
+    assert _files(tmp_path) == []  # no plan.json, no picture, no temporary file
+
+
+def test_ctrl_c_during_batch_stops_workers_and_writes_no_summary(tmp_path: Path) -> None:
+    scenarios = [str(HARD), str(ROOT / "scenarios" / "t-unpeg.yaml"),
+                 str(ROOT / "scenarios" / "corridor.yaml")]
+    done = _interrupt(["batch", *scenarios, "--jobs", "2", "--out", str(tmp_path)],
+                      after_s=5.0)
+    assert done.returncode == 130, done.stderr
+    assert "Traceback" not in done.stderr and "leaked" not in done.stderr
+    assert done.stderr.strip().splitlines()[-1] == "vimiqp: interrupted"
+    assert _files(tmp_path) == []  # the workers are gone (checked above) and left nothing
+
+
+def test_time_limit_is_honoured(tmp_path: Path) -> None:
+    """block-pivot needs far more than 3 s: the plan is a timeout saying what it explored,
+    back within 6 s (the slack is the last contact solve and model building)."""
+    started = time.perf_counter()
+    result = CliRunner().invoke(cli, ["plan", str(HARD), "--time-limit", "3", "--no-render",
+                                      "--out", str(tmp_path), "-q"])
+    elapsed = time.perf_counter() - started
+    assert result.exit_code == 1, result.output
+    written = json.loads((tmp_path / "block-pivot" / "plan.json").read_text())
+    assert written["status"] == "timeout" and written["steps"] == []
+    assert "time limit of 3 s" in written["message"] and "edges" in written["message"]
+    assert elapsed < 6.0, f"took {elapsed:.1f} s for a 3 s limit"
+
+
+def test_missing_solver_is_one_line_naming_it(tmp_path: Path) -> None:
+    result = CliRunner().invoke(cli, ["plan", str(ROOT / "scenarios" / "peg.yaml"),
+                                      "--solver", "nosuchsolver", "--no-render", "-q",
+                                      "--out", str(tmp_path)])
+    assert result.exit_code == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "nosuchsolver" in lines[0] and "install" in lines[0]
+    assert "Traceback" not in result.stderr
+
+
+SQUARE = "[[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]"
+
+
+def _scenario_file(folder: Path, name: str, boundary: str, start: str, goal: str,
+                   extra: str = "") -> str:
+    path = folder / f"{name}.yaml"
+    path.write_text(f"name: {name}\nplane: sagittal\nobject:\n  vertices: {SQUARE}\n{extra}"
+                    f"environment:\n  boundary: {boundary}\nstart: {start}\ngoal: {goal}\n"
+                    "planner:\n  max_samples: 2\n  time_limit: 30\n", encoding="utf-8")
+    return str(path)
+
+
+def test_no_path_names_the_slices_in_file_and_summary(tmp_path: Path) -> None:
+    """Two rooms joined by a 0.1 m tunnel: the 0.2 m square fits through at no angle."""
+    tunnel = ("[[-1, 0], [1, 0], [1, 1], [0.05, 1], [0.05, 0.1], [-0.05, 0.1], "
+              "[-0.05, 1], [-1, 1]]")
+    file = _scenario_file(tmp_path, "tunnel", tunnel, "[-0.5, 0.1, 0]", "[0.5, 0.1, 0]")
+    result = CliRunner().invoke(cli, ["plan", file, "--out", str(tmp_path), "--no-render"])
+    assert result.exit_code == 1
+    written = json.loads((tmp_path / "tunnel" / "plan.json").read_text())
+    assert written["status"] == "no_path" and "slice" in written["message"]
+    assert "no_path" in result.stdout and "slice" in result.stderr
+
+
+def test_infeasible_counts_rejections_per_reason(tmp_path: Path) -> None:
+    """A 50 kg block against floor friction (49 N) and two 10 N fingers: every motion is
+    rejected by the contact optimisation, and both the file and the summary say so."""
+    file = _scenario_file(tmp_path, "heavy", "[[-1, 0], [1, 0], [1, 1], [-1, 1]]",
+                          "[0, 0.1, 0]", "[0.15, 0.1, 0]", extra="  mass: 50\n")
+    result = CliRunner().invoke(cli, ["plan", file, "--out", str(tmp_path), "--no-render"])
+    assert result.exit_code == 1
+    written = json.loads((tmp_path / "heavy" / "plan.json").read_text())
+    assert written["status"] == "infeasible"
+    stats = written["stats"]
+    assert stats["rejections"].get("contact optimisation infeasible", 0) >= 1
+    assert stats["edges_tried"] >= 1 and stats["samples_tried"] >= stats["edges_tried"]
+    assert "contact optimisation infeasible" in written["message"]
+    assert f"{stats['edges_tried']} edges" in result.stdout
+    assert "rejected: " in result.stdout and "contact optimisation infeasible" in result.stdout
+
+
+@st.composite
+def _worlds(draw: st.DrawFn) -> Scenario:
+    """A random convex polygon (3-7 vertices, 0.1-0.3 m across) resting on the floor of a
+    random box, to be moved along the floor; sagittal or traversal plane."""
+    n = draw(st.integers(3, 7))
+    angles = sorted(draw(st.lists(st.floats(0, 2 * math.pi), min_size=n, max_size=n,
+                                  unique=True)))
+    radii = draw(st.lists(st.floats(0.5, 1.0), min_size=n, max_size=n))
+    from shapely.geometry import MultiPoint
+
+    hull = MultiPoint([(r * math.cos(a), r * math.sin(a))
+                       for a, r in zip(angles, radii, strict=True)]).convex_hull
+    if hull.geom_type != "Polygon" or hull.area < 0.05:
+        hull = MultiPoint([(1, 0), (-0.5, 0.8), (-0.5, -0.8)]).convex_hull
+    size = draw(st.floats(0.1, 0.3))
+    scale = size / max(hull.bounds[2] - hull.bounds[0], hull.bounds[3] - hull.bounds[1])
+    pts = [(x * scale, y * scale) for x, y in list(hull.exterior.coords)[:-1]]
+    cx, cy = centroid(pts)
+    body = counter_clockwise([(x - cx, y - cy) for x, y in pts])  # body origin at the com
+    xs, ys = [p[0] for p in body], [p[1] for p in body]
+    width = draw(st.floats(0.6, 1.5))
+    height = draw(st.floats(max(ys) - min(ys) + 0.1, 1.0))
+    lo, hi = -min(xs) + 0.01, width - max(xs) - 0.01
+    start_x, goal_x = draw(st.floats(lo, hi)), draw(st.floats(lo, hi))
+    box = ((0.0, 0.0), (width, 0.0), (width, height), (0.0, height))
+    base = Scenario(name="random", plane=draw(st.sampled_from(["sagittal", "traversal"])),
+                    object=ObjectShape(body, mass=0.1), environment=Environment(box),
+                    start=Pose(start_x, -min(ys), 0.0), goal=Pose(goal_x, -min(ys), 0.0),
+                    fingers=Fingers(2, 10.0))
+    return base
+
+
+@settings(max_examples=6, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(_worlds())
+def test_planner_on_random_worlds_returns_a_status_and_solved_plans_verify(
+        scenario: Scenario) -> None:
+    """No exception on any random world; whatever is solved passes the verifier."""
+    options = scenario.planner.with_overrides(time_limit=5.0, max_samples=2)
+    result = plan(scenario, options, np.random.default_rng(0))
+    assert result.status in STATUSES
+    if result.status == "solved":
+        verification = verify_plan(result, scenario)
+        assert verification.passed, [c.as_dict() for c in verification.failures]
+        assert result.steps[-1].pose == pytest.approx(scenario.goal.as_tuple(), abs=1e-6)
+    else:
+        assert result.message  # a failure always says why
