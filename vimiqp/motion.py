@@ -18,20 +18,23 @@ from typing import Literal
 
 import numpy as np
 import shapely
-from shapely.ops import nearest_points
 from shapely.geometry import Point, Polygon
 from shapely.geometry.base import BaseGeometry
+from shapely.ops import nearest_points
 
 from vimiqp.geometry.collision import object_polygon, penetration_depth
 from vimiqp.options import PlannerOptions
 from vimiqp.scenario import ObjectShape
 
 Pose3 = tuple[float, float, float]
-SampleKind = Literal["straight", "inside", "edge", "vertex"]
+SampleKind = Literal["straight", "inside", "edge", "vertex", "pivot"]
 # How far the object may sink into the environment along a sampled motion (m): well
 # inside the 1e-3 m that plan-format rule 2 allows, so a plan passes `verify`.
 MOTION_TOLERANCE = 5e-4
 CHECK_STEP = 2e-3  # no object point moves more than this (m) between collision checks
+PUSH_MARGIN = 2e-4  # a pushed-out knot rests this far (m) above the surface: inside the
+# contact tolerance, so the surface still carries it, and room for the chord's dip
+PUSH_LIMIT = 0.05  # metres a knot may be pushed before the sample counts as colliding
 
 
 @dataclass(frozen=True)
@@ -130,11 +133,115 @@ def first_collision(free: BaseGeometry, shape: ObjectShape, start: Pose3, poses:
     return None
 
 
+def push_out(free: BaseGeometry, shape: ObjectShape, pose: np.ndarray,
+             max_push: float = PUSH_LIMIT) -> np.ndarray | None:
+    """The pose translated out of the environment, to rest on the surface it sank into
+    (None if that takes more than ``max_push`` metres).
+
+    Interpolating poses in (x, y, theta) turns a pivot about a corner into a chord that
+    dips into the floor; pushing each knot back out along the shortest way keeps the
+    corner on the surface, so the sampled motion pivots or slides along it instead."""
+    q = np.asarray(pose, dtype=float).copy()
+    moved = 0.0
+    for _ in range(8):
+        body = object_polygon(shape, q)
+        if penetration_depth(free, body) <= PUSH_MARGIN / 4:
+            return q
+        overlap = body.difference(free)
+        points = shapely.points(shapely.get_coordinates(overlap))
+        depths = shapely.distance(free, points)
+        deepest = points[int(np.argmax(depths))]
+        target = nearest_points(free.boundary, deepest)[0]
+        step = np.array([target.x - deepest.x, target.y - deepest.y])
+        length = float(np.hypot(*step))
+        if length < 1e-12:
+            return q
+        q[:2] += step * (1 + PUSH_MARGIN / length)
+        moved += length
+        if moved > max_push:
+            return None
+    return q if penetration_depth(free, object_polygon(shape, q)) <= MOTION_TOLERANCE else None
+
+
+def _settled(free: BaseGeometry, shape: ObjectShape, start: Pose3, poses: np.ndarray
+             ) -> np.ndarray | None:
+    """Knots pushed out of the environment, with a pushed-out midpoint inserted where the
+    straight interpolation between two knots still dips in; None if that fails."""
+    out: list[np.ndarray] = []
+    previous = np.asarray(start, dtype=float)
+    for pose in poses:
+        q = push_out(free, shape, pose)
+        if q is None:
+            return None
+        segment = _refine(free, shape, previous, q, depth=3)
+        if segment is None:
+            return None
+        out.extend(segment)
+        previous = q
+    return np.array(out).reshape(-1, 3)
+
+
+def _refine(free: BaseGeometry, shape: ObjectShape, a: np.ndarray, b: np.ndarray,
+            depth: int) -> list[np.ndarray] | None:
+    """[b] if a -> b is collision-free, else the refined knots through pushed-out midpoints."""
+    if first_collision(free, shape, tuple(a), b[None, :]) is None:  # type: ignore[arg-type]
+        return [b]
+    if depth == 0:
+        return None
+    mid = push_out(free, shape, (a + b) / 2)
+    if mid is None:
+        return None
+    first = _refine(free, shape, a, mid, depth - 1)
+    second = _refine(free, shape, mid, b, depth - 1)
+    return None if first is None or second is None else first + second
+
+
 def build_motion(free: BaseGeometry, shape: ObjectShape, current: Pose3, via: Pose3,
                  target: Pose3, kind: SampleKind, options: PlannerOptions) -> Motion | None:
-    """The knots current -> via -> target, or None if the object would collide."""
+    """The knots current -> via -> target, settled on the surfaces they would sink into;
+    None if the object would collide anyway."""
     waypoints = [current, via, target] if kind != "straight" else [current, target]
     poses = knots(waypoints, options, shape.radius)
-    if len(poses) == 0 or first_collision(free, shape, current, poses) is not None:
+    if len(poses) == 0:
         return None
+    end = np.asarray(target, dtype=float)
+    if options.settle_motions:
+        poses = _settled(free, shape, current, poses)
+    elif first_collision(free, shape, current, poses) is not None:
+        return None
+    if poses is None or np.linalg.norm(poses[-1] - end) > 1e-9:
+        return None  # the target itself must stay exact (the goal pose, a region's pose)
     return Motion(poses, via, target, kind)
+
+
+def contact_vertices(free: BaseGeometry, shape: ObjectShape, pose: Pose3,
+                     tolerance: float) -> list[np.ndarray]:
+    """World positions of the object's vertices that touch the environment at ``pose``."""
+    body = np.asarray(object_polygon(shape, pose).exterior.coords)[:-1]
+    dist = shapely.distance(free.boundary, shapely.points(body))
+    return [body[k] for k in np.flatnonzero(dist <= tolerance)]
+
+
+def pivot_motion(free: BaseGeometry, shape: ObjectShape, current: Pose3, pivot: np.ndarray,
+                 theta: float, options: PlannerOptions) -> Motion | None:
+    """Turn the object about a touching vertex to orientation ``theta`` (the corner stays
+    put: the pivoting the paper's block task shows); None if it would collide."""
+    x0 = np.asarray(current[:2], dtype=float)
+    turn = theta - current[2]
+    if abs(turn) < 1e-9:
+        return None
+    arm = float(np.hypot(*(x0 - pivot)))
+    n = max(1, math.ceil(1.5 * max(abs(turn) / options.max_step_rotation,
+                                   abs(turn) * arm / options.max_step_translation)))
+    poses = []
+    for k in range(1, n + 1):
+        u = k / n
+        phi = (3 * u * u - 2 * u**3) * turn
+        c, s = math.cos(phi), math.sin(phi)
+        x = pivot + np.array([[c, -s], [s, c]]) @ (x0 - pivot)
+        poses.append((float(x[0]), float(x[1]), current[2] + phi))
+    knots_ = np.array(poses)
+    if first_collision(free, shape, current, knots_) is not None:
+        return None
+    end = tuple(float(v) for v in knots_[-1])
+    return Motion(knots_, end, end, "pivot")  # type: ignore[arg-type]

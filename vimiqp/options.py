@@ -34,6 +34,8 @@ class PlannerOptions:
     # --- motion level ---
     max_step_translation: float = 0.1  # metres the object may move in one step
     max_step_rotation: float = math.radians(20.0)  # radians it may turn in one step
+    settle_motions: bool = False  # push knots that dip into a surface back onto it
+    pivot_samples: bool = True  # also try turning about a touching corner (tries 2-3)
     p_inside: float = 0.5  # p1 of Sec. IV-B: sample inside the region
     p_edge: float = 0.375  # p2: sample on an edge; the rest on a vertex
     # --- contact optimisation ---
@@ -44,6 +46,7 @@ class PlannerOptions:
     weight_acceleration: float = 1e-3  # J: squared finger accelerations
     weight_margin: float = 0.1  # J: friction-cone robustness margin beta (Fig. 6)
     torque_tolerance: float = 0.04  # unpolished envelope torque error kept, x m g radius
+    polish_rounds: int = 4  # alternating exact-torque LPs before giving up
     exact_polish: bool = True  # re-solve with contact points fixed so torques are exact
     oa_iterations: int = 20  # outer-approximation rounds of the final (cost) solve
     incremental: bool = True  # solve only a window of recent steps plus the new motion

@@ -16,13 +16,29 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from shapely.geometry import Point
 
 from vimiqp.contact import CtoResult, build_problem, solve_cto
 from vimiqp.geometry.collision import free_space
-from vimiqp.motion import Motion, build_motion, sample_target, sample_via
+from vimiqp.motion import (
+    Motion,
+    Pose3,
+    build_motion,
+    contact_vertices,
+    pivot_motion,
+    sample_target,
+    sample_via,
+)
 from vimiqp.options import PlannerOptions
 from vimiqp.planfile import Plan
-from vimiqp.roadmap import Roadmap, RoadmapValues, build_roadmap, successors_by_value, value_iteration
+from vimiqp.roadmap import (
+    Region,
+    Roadmap,
+    RoadmapValues,
+    build_roadmap,
+    successors_by_value,
+    value_iteration,
+)
 from vimiqp.scenario import Scenario
 from vimiqp.trajectory import Trajectory, plan_from_trajectory
 
@@ -168,8 +184,11 @@ def _try_edge(search: _Search, i: int, j: int, goal: bool) -> bool:
         search.remaining()
         search.samples_tried += 1
         sample = attempt // 2 if attempt < 2 else attempt  # tries 0 and 1: the straight line
-        motion = _sample(search, regions[i].polygon, overlap, current, regions[j].theta,
-                         sample, goal)
+        if 2 <= attempt < 4 and search.options.pivot_samples:
+            motion = _pivot(search, regions[j], current, goal)
+        else:
+            motion = _sample(search, regions[i].polygon, overlap, current, regions[j].theta,
+                             sample, goal)
         if motion is None:
             search.failures["collision"] += 1
             continue
@@ -181,6 +200,26 @@ def _try_edge(search: _Search, i: int, j: int, goal: bool) -> bool:
             return True
         search.trajectory.truncate(length)
     return False
+
+
+def _pivot(search: _Search, region: Region, current: Pose3, goal: bool) -> Motion | None:
+    """Turn about a corner that touches the environment into the next region's slice
+    (or to the goal's orientation, then straight to the goal)."""
+    scenario, o = search.scenario, search.options
+    theta = scenario.goal.theta if goal else region.theta
+    for vertex in contact_vertices(search.free, scenario.object, current, o.contact_tolerance):
+        motion = pivot_motion(search.free, scenario.object, current, vertex, theta, o)
+        if motion is None:
+            continue
+        end = motion.target
+        if goal:
+            rest = build_motion(search.free, scenario.object, end, end,
+                                scenario.goal.as_tuple(), "straight", o)
+            if rest is not None:
+                return Motion(np.vstack([motion.poses, rest.poses]), end, rest.target, "pivot")
+        elif region.polygon.buffer(1e-6).covers(Point(end[0], end[1])):
+            return motion
+    return None
 
 
 def _sample(search: _Search, region, overlap, current, theta: float, attempt: int,  # type: ignore[no-untyped-def]

@@ -58,15 +58,17 @@ def solve_cto(problem: CtoProblem, time_limit: float, solver: str = "highs") -> 
     deadline = time.perf_counter() + time_limit
     if problem.options.exact_polish and problem.options.mccormick_segments > 1:
         coarse = replace(problem, options=problem.options.with_overrides(mccormick_segments=1))
-        result = _solve_once(coarse, deadline, solver)
+        # A cost solve must not settle for an alternated (far from optimal) polish here.
+        result = _solve_once(coarse, deadline, solver, alternate=not problem.with_cost)
         if result.status == "infeasible" or result.polished:
             return result
         if time.perf_counter() >= deadline:
             return result if result.status == "feasible" else replace(result, status="time_limit")
-    return _solve_once(problem, deadline, solver)
+    return _solve_once(problem, deadline, solver, alternate=True)
 
 
-def _solve_once(problem: CtoProblem, deadline: float, solver: str) -> CtoResult:
+def _solve_once(problem: CtoProblem, deadline: float, solver: str,
+                alternate: bool) -> CtoResult:
     start = time.perf_counter()
     m = build_model(problem)
     build_time = time.perf_counter() - start
@@ -83,7 +85,8 @@ def _solve_once(problem: CtoProblem, deadline: float, solver: str) -> CtoResult:
         status: CtoStatus = "infeasible" if outcome.status == "infeasible" else "time_limit"
         return CtoResult(status, None, solve_time=solve_time, **base)  # type: ignore[arg-type]
     envelope = residuals(problem, decode(m, problem))[1]
-    polished = problem.options.exact_polish and _polish(m, problem, session, deadline)
+    polished = problem.options.exact_polish and _polish(m, problem, session, deadline,
+                                                       alternate)
     sol = decode(m, problem)
     force_res, torque_res = residuals(problem, sol)
     objective = _cost_value(m, problem) if problem.with_cost else 0.0
@@ -119,32 +122,86 @@ def _unfix(variables: list[pyo.Var], integral: bool) -> None:
 
 
 def _polish(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
-            deadline: float) -> bool:
-    """Replace the envelope by the exact product w = s * g: first with the contact points
-    fixed (then torques are linear in the forces), else with the normal forces fixed."""
+            deadline: float, alternate: bool = True) -> bool:
+    """Replace the envelope by the exact product w = s * g, keeping the contact schedule.
+
+    With the binaries fixed the only non-convexity left is s * g. First the contact
+    points, then the normal forces of the envelope solution are kept (one LP, or QP with
+    the cost); if neither has an exact solution, alternating LPs fix
+    the contact points s (torque then linear in the forces), then the normal forces
+    (linear in s), each minimising the violation |w - s g|; once it is zero the
+    solution is exact. With the cost, a last QP optimises J with s fixed."""
     binaries = _binaries(m)
     _fix(binaries, integral=True)
-    ok = False
-    for fixed_name in ("s", "fn"):
-        fixed = list(getattr(m, fixed_name).values())
-        _fix(fixed, integral=False)
-        m.exact = pyo.ConstraintList()
-        for c in m.C:
-            for t in m.S:
-                g = sum(float(P.facet_length[f]) * m.fn[c, f, t] for f in m.F)
-                m.exact.add(sum(m.wk[c, t, k] for k in m.K) == m.s[c, t] * g)
-        if P.with_cost:
-            _set_quadratic_objective(m, P)
-        outcome = _solve_qp(m, session, deadline)
-        _unfix(fixed, integral=False)
-        m.del_component(m.exact)
-        if outcome.has_solution:
-            ok = True
-            break
+    m.env.deactivate()  # the exact product replaces the envelope: s may leave its piece
+    try:
+        return _polish_fixed(m, P, session, deadline, alternate)
+    finally:
+        m.env.activate()
+        _unfix(binaries, integral=True)
+
+
+def _polish_fixed(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+                  deadline: float, alternate: bool) -> bool:
+    """The polish with the contact schedule fixed (see ``_polish``)."""
+    if P.with_cost:
+        _set_quadratic_objective(m, P)
+    direct = any(_exact_solve(m, P, session, deadline, name, slack=False) is not None
+                 for name in ("s", "fn"))
     if P.with_cost:
         _restore_linear_objective(m)
-    _unfix(binaries, integral=True)
+    if direct or not alternate:  # direct: the envelope's contact points admit exact torques
+        return direct
+    m.objective.deactivate()
+    m.slack_up = pyo.Var(m.C, m.S, domain=pyo.NonNegativeReals)
+    m.slack_down = pyo.Var(m.C, m.S, domain=pyo.NonNegativeReals)
+    m.slack_objective = pyo.Objective(expr=sum(m.slack_up[i] + m.slack_down[i]
+                                               for i in m.slack_up))
+    ok = False
+    for _ in range(P.options.polish_rounds):
+        for fixed_name in ("s", "fn"):
+            violation = _exact_solve(m, P, session, deadline, fixed_name, slack=True)
+            log.debug("polish with %s fixed: violation %s", fixed_name, violation)
+            if violation is None or violation < 1e-9:
+                ok = violation is not None
+                break
+        else:
+            continue
+        break
+    for name in ("slack_objective", "slack_up", "slack_down"):
+        m.del_component(name)
+    m.objective.activate()
+    if ok and P.with_cost:
+        _set_quadratic_objective(m, P)
+        _exact_solve(m, P, session, deadline, "s", slack=False)
+        _restore_linear_objective(m)
     return ok
+
+
+def _exact_solve(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+                 deadline: float, fixed_name: str, slack: bool) -> float | None:
+    """One LP (QP) with ``fixed_name`` fixed and w = s g (+ slack); the violation left,
+    or None if it had no solution (then the model keeps its previous values)."""
+    fixed = list(getattr(m, fixed_name).values())
+    _fix(fixed, integral=False)
+    m.exact = pyo.ConstraintList()
+    for c in m.C:
+        for t in m.S:
+            g = sum(float(P.facet_length[f]) * m.fn[c, f, t] for f in m.F)
+            gap = sum(m.wk[c, t, k] for k in m.K) - m.s[c, t] * g
+            m.exact.add(gap == (m.slack_up[c, t] - m.slack_down[c, t] if slack else 0.0))
+    try:
+        outcome = _solve_qp(m, session, deadline) if not slack else \
+            session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
+    finally:
+        _unfix(fixed, integral=False)
+        m.del_component(m.exact)
+    if not outcome.has_solution:
+        return None
+    if not slack:
+        return 0.0
+    return float(sum(pyo.value(m.slack_up[i]) + pyo.value(m.slack_down[i])
+                     for i in m.slack_up))
 
 
 def _set_quadratic_objective(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
