@@ -332,7 +332,11 @@ def _environment_checks(plan: Plan, free: BaseGeometry) -> list[Check]:
             # slope of the signed distance along n: -1 straight into the object, +1 out of it
             slope = (_signed_distance(poly, p + NORMAL_PROBE * n)
                      - _signed_distance(poly, p - NORMAL_PROBE * n)) / (2 * NORMAL_PROBE)
-            found["environment normal direction"].append((slope, where))
+            # A vertex resting on a wall takes the wall's normal, which need not enter the
+            # object's corner: then it is enough that the object lies on the normal's side.
+            side = float(np.min((np.asarray(poly.exterior.coords) - p) @ n))
+            found["environment normal direction"].append(
+                (0.0 if side >= -ENV_CONTACT_TOL else slope, where))
             found["environment cone"].append(
                 (_cone_violation(contact.force, n, plan.friction_environment), where))
     thresholds = {"environment contact": ENV_CONTACT_TOL,
