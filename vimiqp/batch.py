@@ -133,6 +133,7 @@ def plan_job(job: BatchJob, events: Any = None) -> BatchRow:
         scenario = load_scenario(job.file)
     except ScenarioError as exc:
         return BatchRow(Path(job.file).stem, job.file, "bad_input", message=str(exc))
+
     def progress(event: dict[str, Any]) -> None:
         if events is not None:
             events.put({"file": job.file, "kind": "progress", **event})
@@ -169,6 +170,11 @@ def check_files(files: Sequence[str]) -> tuple[list[BatchRow], list[str]]:
             name = load_scenario(file).name
         except (ScenarioError, UnicodeDecodeError) as exc:
             bad.append(BatchRow(Path(file).stem, file, "bad_input", message=one_line(exc)))
+            continue
+        except Exception as exc:  # a crashing checker still costs only this file's row
+            bad.append(BatchRow(Path(file).stem, file, "bad_input",
+                                message=f"{file}: <internal>: the validator crashed "
+                                        f"({type(exc).__name__}: {one_line(exc)})"))
             continue
         if name in names:
             bad.append(BatchRow(name, file, "bad_input",
@@ -281,6 +287,10 @@ class _Terminated(BaseException):
 
 def _init_worker(log_level: int) -> None:
     """Worker set-up: Ctrl-C is the parent's to handle; SIGTERM ends an idle worker."""
+    # A worker starts no processes. Under the spawn default, the multiprocessing lock pyomo
+    # makes at import is a named semaphore owned by the resource tracker, which warns about
+    # a "leak" when a worker stuck in a solver has to be killed; unnamed locks cannot leak.
+    multiprocessing.set_start_method("fork", force=True)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, _exit_now)
     logging.basicConfig(level=max(log_level, logging.WARNING),

@@ -56,16 +56,22 @@ def run(files: list[Path], limits: dict[str, float], out: Path) -> list[BatchRow
 
 
 def baseline_from_rows(files: list[Path], rows: list[BatchRow]) -> dict[str, Any]:
-    """The baseline: per file stem, the expected outcome and the limit it is checked with."""
-    entries = {}
+    """The baseline: per file stem, the expected outcome and the limit it is checked with.
+
+    Only what the test compares is kept, rounded, so that a re-run of an unchanged planner
+    gives an unchanged file (times and the counts of a timeout depend on the machine)."""
+    entries: dict[str, Any] = {}
     for f, r in zip(files, rows, strict=True):
-        entries[f.stem] = {
-            "scenario": r.scenario, "status": r.status,
-            "time_limit_s": TIMEOUT_LIMIT_S if r.status == "timeout" else DISCOVERY_LIMIT_S,
-            "steps": r.steps, "cto_calls": r.cto_calls, "objective": r.objective,
-            "verified": r.verified, "measured_time_s": r.time_s, "message": r.message}
+        entry: dict[str, Any] = {"scenario": r.scenario, "status": r.status}
+        if r.status == "solved":
+            entry.update(time_limit_s=DISCOVERY_LIMIT_S, steps=r.steps, cto_calls=r.cto_calls,
+                         objective=None if r.objective is None else float(f"{r.objective:.6g}"),
+                         verified=r.verified)
+        else:
+            entry["time_limit_s"] = TIMEOUT_LIMIT_S if r.status == "timeout" \
+                else DISCOVERY_LIMIT_S
+        entries[f.stem] = entry
     return {"format": FORMAT, "seed": SEED, "workers": WORKERS, "tolerances": TOLERANCES,
-            "note": "measured_time_s is for information only; the test never checks time",
             "scenarios": entries}
 
 
