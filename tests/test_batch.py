@@ -124,3 +124,18 @@ def test_summary_csv_round_trips_messages_with_commas(tmp_path: Path) -> None:
     assert back["message"] == rows[0].message and float(back["time_s"]) == 3.2
     assert back["gap"] == "" and back["cto_calls"] == "7"
     assert json.loads(json_path.read_text())["rows"][0]["status"] == "timeout"
+
+
+def test_summary_table_shows_whole_names_in_80_columns() -> None:
+    from rich.console import Console
+
+    from vimiqp.cli.batch import summary_table
+
+    rows = [BatchRow("unpeg-traversal", "u.yaml", "solved", time_s=11.7, steps=31, cto_calls=10,
+                     gap=2.2e-5, verified=True),
+            BatchRow("block-pivot", "b.yaml", "timeout", time_s=31.3, cto_calls=14,
+                     verified=True)]
+    console = Console(width=80, record=True, color_system=None)
+    console.print(summary_table(rows))
+    text = console.export_text()
+    assert "unpeg-traversal" in text and "2.2e-05" in text and "timeout" in text

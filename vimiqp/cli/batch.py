@@ -77,8 +77,8 @@ def summary_table(rows: list[BatchRow]) -> Table:
     """The final table: scenario, status, planning time (s), steps, contact calls,
     final gap and verify."""
     table = Table(title="vimiqp batch")
-    for name in ("scenario", "status", "time (s)", "steps", "contact calls", "final gap",
-                 "verify"):
+    table.add_column("scenario", no_wrap=True)  # names whole, even in 80 columns
+    for name in ("status", "time (s)", "steps", "contact calls", "final gap", "verify"):
         table.add_column(name, justify="right" if name in NUMERIC else "left")
     for r in rows:
         table.add_row(r.scenario, _styled(r.status), _num(r.time_s, "{:.1f}"), str(r.steps),
