@@ -5,7 +5,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
-.PHONY: install plan test lint scenarios regression-update roadmap-bench cto-bench clean
+.PHONY: install plan test lint scenarios regression-update roadmap-bench cto-bench bench clean
 
 install: $(STAMP)
 
@@ -39,6 +39,11 @@ roadmap-bench: install
 
 cto-bench: install
 	$(BIN)/python benchmarks/cto_bench.py
+
+# The paper's experiments measured here: timing table, complexity (Fig. 9), ablations.
+# Writes outputs/bench/results.{json,md} and complexity.png; about 12 minutes on 2 cores.
+bench: install
+	$(BIN)/vimiqp bench
 
 clean:
 	rm -rf $(VENV) outputs/*/ .pytest_cache .mypy_cache .ruff_cache

@@ -1,0 +1,447 @@
+"""The benchmark of the paper's experiments (Sec. VI): the per-scenario timing table against
+the reported times, the complexity analysis of Fig. 9 on the corridor, and ablations.
+
+Every run goes through ``vimiqp.batch.run_batch`` (spawned worker processes, one plan per
+job, a crashing run costs only its own row) and is recorded with its status, whatever it
+is: timeouts and failures are data here, never hidden. Times are the planner's own
+``stats`` (seconds, wall clock inside the worker). Nothing here prints.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib.metadata
+import logging
+import math
+import os
+import platform
+import statistics
+import traceback
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from vimiqp.batch import (
+    BatchJob,
+    BatchRow,
+    OnEvent,
+    one_line,
+    plan_to_folder,
+    row_from_outcome,
+    run_batch,
+)
+from vimiqp.errors import ScenarioError, VimiqpError
+from vimiqp.options import PlannerOptions
+from vimiqp.planfile import read_plan
+from vimiqp.scenario import Pose, Scenario, load_scenario
+
+log = logging.getLogger(__name__)
+
+FORMAT = "vimiqp.bench/1"
+# Reported planning times of the paper (Sec. VI-A, VI-B), seconds, Gurobi on the authors' machine.
+PAPER_TIMES_S = {"block-pivot": 0.2, "corridor": 7.2, "peg-in-wall": 2.5, "t-unpeg": 6.3,
+                 "unpeg": 3.2, "unpeg-traversal": 9.6}
+COUNTERS = ("value_iterations", "nodes_explored", "cto_calls")  # Fig. 9: N_VI, N_N, N_MIP
+LINEAR_R2 = 0.8  # a fit this good (on >= 3 solved goals) counts as "grows linearly"
+Pose3 = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class BenchSettings:
+    """What to run: scenario files, runs per scenario (seeds 0..repeat-1), seconds per
+    plan, worker processes, intermediate goals of the complexity analysis."""
+
+    files: tuple[str, ...]
+    out: str = "outputs"
+    repeat: int = 3
+    time_limit: float = 40.0
+    jobs: int = 2
+    complexity: bool = True
+    ablations: bool = True
+    goals: int = 8
+    complexity_scenario: str = "corridor"
+
+
+@dataclass(frozen=True)
+class BenchJob(BatchJob):
+    """A batch job with a variant label, an optional goal pose (m, m, rad) replacing the
+    scenario's, and extra planner option overrides (name, value)."""
+
+    variant: str = "default"
+    goal: Pose3 | None = None
+    overrides: tuple[tuple[str, Any], ...] = ()
+
+
+@dataclass(frozen=True)
+class RunRecord:
+    """One plan: its status (a plan status, ``error`` or ``bad_input``) and statistics.
+    Times in seconds; ``distance`` (m) is the goal's SE(2) distance from the start."""
+
+    scenario: str
+    variant: str
+    seed: int
+    status: str
+    verified: bool
+    planning_time_s: float | None
+    cto_build_time_s: float = 0.0
+    cto_solve_time_s: float = 0.0
+    motion_time_s: float = 0.0
+    roadmap_time_s: float = 0.0
+    steps: int = 0
+    cto_calls: int = 0
+    nodes_explored: int = 0
+    value_iterations: int = 0
+    goal: Pose3 | None = None
+    distance: float | None = None
+    message: str = ""
+    plan: str | None = None
+
+    @property
+    def success(self) -> bool:
+        """Solved and passed the independent verification."""
+        return self.status == "solved" and self.verified
+
+
+@dataclass(frozen=True)
+class ScenarioSummary:
+    """The table row of one scenario over its runs (times in seconds, shares of the
+    planning time spent building and solving contact optimisations)."""
+
+    scenario: str
+    runs: int
+    successes: int
+    statuses: tuple[tuple[str, int], ...]
+    time_median_s: float | None
+    time_min_s: float | None
+    time_max_s: float | None
+    success_median_s: float | None
+    build_share: float | None
+    solve_share: float | None
+    steps_median: float | None
+    cto_calls_median: float | None
+    paper_s: float | None
+    ratio: float | None  # success_median_s / paper_s
+
+
+@dataclass(frozen=True)
+class LineFit:
+    """Least-squares line y = slope * x + intercept over ``n`` points; r2 None if y is constant."""
+
+    slope: float
+    intercept: float
+    r2: float | None
+    n: int
+
+
+@dataclass(frozen=True)
+class BenchResult:
+    """Everything one benchmark run measured."""
+
+    machine: dict[str, Any]
+    settings: BenchSettings
+    records: tuple[RunRecord, ...]
+    summaries: tuple[ScenarioSummary, ...]
+    ablations: dict[str, Any] = field(default_factory=dict)
+    complexity: dict[str, Any] = field(default_factory=dict)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"format": FORMAT, "machine": self.machine,
+                "settings": dataclasses.asdict(self.settings),
+                "summaries": [dataclasses.asdict(s) for s in self.summaries],
+                "ablations": self.ablations, "complexity": self.complexity,
+                "runs": [dataclasses.asdict(r) for r in self.records]}
+
+
+def machine_info() -> dict[str, Any]:
+    """Cores, CPU model (/proc/cpuinfo), OS, Python and solver-stack versions."""
+    def version(package: str) -> str:
+        try:
+            return importlib.metadata.version(package)
+        except importlib.metadata.PackageNotFoundError:
+            return "not installed"
+    return {"cores": os.cpu_count(), "cpu": _cpu_model(), "os": platform.platform(),
+            "python": platform.python_version(), "highs": version("highspy"),
+            "pyomo": version("pyomo"), "numpy": version("numpy"),
+            "shapely": version("shapely")}
+
+
+def _cpu_model(path: str = "/proc/cpuinfo") -> str:
+    try:
+        with open(path, encoding="utf-8") as handle:
+            for line in handle:
+                if line.lower().startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def bench_work(job: BenchJob, events: Any = None) -> BatchRow:
+    """Plan one bench job in a worker (no pictures); never raises for the plan's failure."""
+    try:
+        scenario = load_scenario(job.file)
+    except ScenarioError as exc:
+        return BatchRow(Path(job.file).stem, job.file, "bad_input", message=str(exc))
+    try:
+        if job.goal is not None:
+            scenario = dataclasses.replace(scenario, goal=Pose(*job.goal))
+        options = scenario.planner.with_overrides(
+            seed=job.seed, time_limit=job.time_limit, incremental=job.incremental,
+            **dict(job.overrides))
+        folder = Path(job.out)
+        folder.mkdir(parents=True, exist_ok=True)
+        return row_from_outcome(job.file, plan_to_folder(scenario, options, folder, False))
+    except VimiqpError as exc:
+        return BatchRow(scenario.name, job.file, "error", message=one_line(exc))
+    except Exception as exc:  # a planner bug costs one run, not the benchmark
+        log.debug("bench run %s crashed:\n%s", job.file, traceback.format_exc())
+        return BatchRow(scenario.name, job.file, "error",
+                        message=f"{type(exc).__name__}: {one_line(exc)}")
+
+
+def record_from_row(row: BatchRow, job: BenchJob, distance: float | None = None) -> RunRecord:
+    """A run's record: the batch row plus the counters of its plan file's stats."""
+    stats: dict[str, Any] = {}
+    if row.plan is not None:
+        try:
+            stats = read_plan(row.plan).stats
+        except (OSError, VimiqpError) as exc:
+            log.warning("cannot read %s: %s", row.plan, exc)
+    return RunRecord(
+        scenario=row.scenario, variant=job.variant, seed=int(job.seed or 0), status=row.status,
+        verified=bool(row.verified), planning_time_s=row.time_s,
+        cto_build_time_s=float(stats.get("cto_build_time_s", 0.0)),
+        cto_solve_time_s=float(stats.get("cto_solve_time_s", 0.0)),
+        motion_time_s=float(stats.get("motion_time_s", 0.0)),
+        roadmap_time_s=float(stats.get("roadmap_time_s", 0.0)), steps=row.steps,
+        cto_calls=row.cto_calls, nodes_explored=int(stats.get("nodes_explored", 0)),
+        value_iterations=int(stats.get("value_iterations", 0)), goal=job.goal,
+        distance=distance, message=row.message, plan=row.plan)
+
+
+def run_jobs(jobs: Sequence[BenchJob], workers: int, on_event: OnEvent | None = None,
+             distances: Sequence[float | None] | None = None) -> list[RunRecord]:
+    """Run the jobs in ``workers`` processes; one record per job, in order."""
+    if not jobs:
+        return []
+    work: Callable[[Any, Any], BatchRow] = bench_work
+    rows = run_batch(jobs, workers, on_event, work=work)
+    dist = list(distances) if distances is not None else [None] * len(jobs)
+    return [record_from_row(r, j, d) for r, j, d in zip(rows, jobs, dist, strict=True)]
+
+
+def _median(values: Sequence[float]) -> float | None:
+    return float(statistics.median(values)) if values else None
+
+
+def summarise(scenario: str, records: Sequence[RunRecord]) -> ScenarioSummary:
+    """The table row of one scenario: median and range over every run that reports a time
+    (timeouts at their limit), the median of the successful runs against the paper."""
+    times = [r.planning_time_s for r in records if r.planning_time_s is not None]
+    good = [r.planning_time_s for r in records if r.success and r.planning_time_s is not None]
+    timed = [r for r in records if r.planning_time_s]
+    statuses: dict[str, int] = {}
+    for r in records:
+        statuses[r.status] = statuses.get(r.status, 0) + 1
+    paper = PAPER_TIMES_S.get(scenario)
+    solved_median = _median(good)
+    return ScenarioSummary(
+        scenario=scenario, runs=len(records), successes=sum(r.success for r in records),
+        statuses=tuple(sorted(statuses.items())), time_median_s=_median(times),
+        time_min_s=min(times) if times else None, time_max_s=max(times) if times else None,
+        success_median_s=solved_median,
+        build_share=_median([r.cto_build_time_s / (r.planning_time_s or 1) for r in timed]),
+        solve_share=_median([r.cto_solve_time_s / (r.planning_time_s or 1) for r in timed]),
+        steps_median=_median([r.steps for r in records if r.success]),
+        cto_calls_median=_median([r.cto_calls for r in records]),
+        paper_s=paper,
+        ratio=None if paper is None or solved_median is None else solved_median / paper)
+
+
+def random_order_option() -> str | None:
+    """The planner option that orders successors randomly, if the planner has one."""
+    names = {f.name for f in fields(PlannerOptions)}
+    return "successor_order" if "successor_order" in names else None
+
+
+def ablation_summary(records: Sequence[RunRecord], seed: int = 0) -> dict[str, Any]:
+    """Each variant against the default on the same scenario and seed: status, time and
+    the time ratio variant/default (when both succeed)."""
+    by_key = {(r.scenario, r.variant, r.seed): r for r in records}
+    variants = sorted({r.variant for r in records} - {"default", "complexity"})
+    rows = []
+    for variant in variants:
+        for r in (r for r in records if r.variant == variant):
+            base = by_key.get((r.scenario, "default", r.seed))
+            if base is None:
+                continue
+            both = r.success and base.success and base.planning_time_s and r.planning_time_s
+            rows.append({"variant": variant, "scenario": r.scenario, "seed": r.seed,
+                         "default_status": base.status, "default_success": base.success,
+                         "default_time_s": base.planning_time_s, "variant_status": r.status,
+                         "variant_success": r.success, "variant_time_s": r.planning_time_s,
+                         "time_ratio": (r.planning_time_s or 0) / (base.planning_time_s or 1)
+                         if both else None})
+    return {"seed": seed, "rows": rows, "variants": variants}
+
+
+def se2_distance(a: Sequence[float], b: Sequence[float], rotation_scale: float) -> float:
+    """The roadmap's metric (m): translation plus ``rotation_scale`` (m/rad) x |dtheta|."""
+    return math.hypot(b[0] - a[0], b[1] - a[1]) + rotation_scale * abs(b[2] - a[2])
+
+
+def fit_line(x: Sequence[float], y: Sequence[float]) -> LineFit | None:
+    """Least-squares line through (x, y); None with fewer than 2 distinct x."""
+    xs, ys = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if len(xs) < 2 or np.ptp(xs) == 0:
+        return None
+    if np.ptp(ys) == 0:  # a constant counter: exactly flat (polyfit leaves 1e-15 noise)
+        return LineFit(0.0, float(ys[0]), None, len(xs))
+    slope, intercept = np.polyfit(xs, ys, 1)
+    residual = float(np.sum((ys - (slope * xs + intercept)) ** 2))
+    total = float(np.sum((ys - ys.mean()) ** 2))
+    r2 = None if total == 0 else 1.0 - residual / total
+    return LineFit(float(slope), float(intercept), r2, len(xs))
+
+
+def goals_along(scenario: Scenario, path: Sequence[Sequence[float]], count: int
+                ) -> tuple[Pose3, ...]:
+    """``count`` poses spread evenly by SE(2) arc length along the polyline ``path`` of
+    poses (start excluded, its last pose last), each free of the environment: a sample in
+    collision is replaced by the nearest free vertex of the path not yet chosen."""
+    from vimiqp.geometry.collision import free_space, pose_is_free
+
+    pts = np.asarray(path, dtype=float).reshape(-1, 3)
+    rho = scenario.object.radius_of_gyration
+    arc = np.concatenate([[0.0], np.cumsum([se2_distance(pts[k], pts[k + 1], rho)
+                                            for k in range(len(pts) - 1)])])
+    free, tol = free_space(scenario.environment), scenario.planner.touch_tolerance
+
+    def ok(pose: Pose3, chosen: list[Pose3]) -> bool:
+        return pose not in chosen and pose_is_free(free, scenario.object, pose, tol)
+
+    chosen: list[Pose3] = []
+    for k in range(1, count + 1):
+        s = arc[-1] * k / count
+        pose: Pose3 | None = _pose([np.interp(s, arc, pts[:, i]) for i in range(3)])
+        if pose is None or not ok(pose, chosen):
+            nearest = sorted(range(1, len(pts)), key=lambda v: abs(arc[v] - s))
+            pose = next((_pose(pts[v]) for v in nearest if ok(_pose(pts[v]), chosen)), None)
+        if pose is not None:
+            chosen.append(pose)
+    return tuple(chosen)
+
+
+def _pose(values: Sequence[float]) -> Pose3:
+    return (float(values[0]), float(values[1]), float(values[2]))
+
+
+def roadmap_path_poses(scenario: Scenario) -> tuple[Pose3, ...]:
+    """Start, the centres of the regions on the roadmap's best region path at their slice
+    angles, then the goal (m, m, rad); () if the goal is unreachable."""
+    from vimiqp.roadmap import best_region_path, build_roadmap, value_iteration
+
+    roadmap = build_roadmap(scenario)
+    path = best_region_path(roadmap, value_iteration(roadmap))
+    if not path:
+        return ()
+    centres = [_pose((*roadmap.regions[i].centre, roadmap.regions[i].theta)) for i in path]
+    return (scenario.start.as_tuple(), *centres, scenario.goal.as_tuple())
+
+
+def complexity_jobs(settings: BenchSettings, file: str, records: Sequence[RunRecord]
+                    ) -> tuple[list[BenchJob], list[float], str]:
+    """The intermediate-goal jobs of Fig. 9 on ``file``, their distances from the start and
+    where the goals came from (a solved plan of the benchmark, else the roadmap)."""
+    scenario = load_scenario(file)
+    solved = sorted((r for r in records if r.scenario == scenario.name
+                     and r.variant == "default" and r.success and r.plan), key=lambda r: r.seed)
+    if solved:
+        path: Sequence[Sequence[float]] = [s.pose for s in read_plan(solved[0].plan or "").steps]
+        source = f"poses of the solved plan with seed {solved[0].seed}"
+    else:
+        path = roadmap_path_poses(scenario)
+        source = "region centres of the roadmap's best region path (no run solved)"
+    goals = goals_along(scenario, path, settings.goals) if len(path) > 1 else ()
+    rho, start = scenario.object.radius_of_gyration, scenario.start.as_tuple()
+    jobs = [BenchJob(file=file, out=_run_dir(settings, "complexity", f"goal{k:02d}"), seed=0,
+                     time_limit=settings.time_limit, render=False, variant="complexity",
+                     goal=g) for k, g in enumerate(goals)]
+    return jobs, [se2_distance(start, g, rho) for g in goals], source
+
+
+def complexity_summary(records: Sequence[RunRecord], source: str) -> dict[str, Any]:
+    """Fig. 9: each counter against the goal's distance, a line fitted over the successful
+    goals (all goals when fewer than 3 succeed), its slope (per metre) and R^2."""
+    points = sorted((r for r in records if r.distance is not None),
+                    key=lambda r: r.distance or 0.0)
+    good = [r for r in points if r.success]
+    basis = good if len(good) >= 3 else points
+    fits: dict[str, Any] = {}
+    for name in (*COUNTERS, "planning_time_s"):
+        fit = fit_line([r.distance or 0.0 for r in basis],
+                       [float(getattr(r, name) or 0.0) for r in basis])
+        fits[name] = None if fit is None else dataclasses.asdict(fit) | {
+            "linear": fit.r2 is not None and fit.r2 >= LINEAR_R2 and len(good) >= 3}
+    return {"goal_source": source, "goals": len(points), "successes": len(good),
+            "fitted_on": "successful goals" if basis is good else "all goals (< 3 succeeded)",
+            "linear_r2_threshold": LINEAR_R2, "fits": fits,
+            "points": [{"goal": r.goal, "distance": r.distance, "status": r.status,
+                        "success": r.success, "time_s": r.planning_time_s,
+                        **{c: getattr(r, c) for c in COUNTERS}} for r in points]}
+
+
+def _run_dir(settings: BenchSettings, variant: str, name: str) -> str:
+    return str(Path(settings.out) / "bench" / "runs" / variant / name)
+
+
+def main_jobs(settings: BenchSettings) -> list[BenchJob]:
+    """Every scenario with seeds 0..repeat-1, then the ablation variants with seed 0."""
+    jobs = [BenchJob(file=f, out=_run_dir(settings, "default", f"{Path(f).stem}-s{seed}"),
+                     seed=seed, time_limit=settings.time_limit, render=False)
+            for f in settings.files for seed in range(settings.repeat)]
+    if settings.ablations:
+        variants: list[tuple[str, bool | None, tuple[tuple[str, Any], ...]]] = [
+            ("whole-trajectory", False, ())]
+        option = random_order_option()
+        if option is not None:
+            variants.append(("random-order", None, ((option, "random"),)))
+        jobs += [BenchJob(file=f, out=_run_dir(settings, name, f"{Path(f).stem}-s0"), seed=0,
+                          time_limit=settings.time_limit, render=False, incremental=inc,
+                          variant=name, overrides=extra)
+                 for name, inc, extra in variants for f in settings.files]
+    return jobs
+
+
+def run_bench(settings: BenchSettings, on_event: OnEvent | None = None) -> BenchResult:
+    """Run the whole benchmark (timing table, ablations, complexity analysis)."""
+    jobs = main_jobs(settings)
+    records = run_jobs(jobs, settings.jobs, on_event)
+    names = list(dict.fromkeys(r.scenario for r in records if r.variant == "default"))
+    summaries = tuple(summarise(n, [r for r in records if r.scenario == n
+                                    and r.variant == "default"]) for n in names)
+    ablations = ablation_summary(records) if settings.ablations else {}
+    if settings.ablations and random_order_option() is None:
+        ablations["random_order"] = (
+            "missing: the planner has no option to try successors in random order; it needs "
+            "PlannerOptions.successor_order: 'value' | 'random' (default 'value')")
+    complexity: dict[str, Any] = {}
+    if settings.complexity:
+        complexity, done = _complexity(settings, records, on_event)
+        records = records + done
+    return BenchResult(machine_info(), settings, tuple(records), summaries, ablations,
+                       complexity)
+
+
+def _complexity(settings: BenchSettings, records: Sequence[RunRecord],
+                on_event: OnEvent | None) -> tuple[dict[str, Any], list[RunRecord]]:
+    file = next((f for f in settings.files if Path(f).stem == settings.complexity_scenario),
+                None)
+    if file is None:
+        return {"skipped": f"{settings.complexity_scenario} is not among the scenarios"}, []
+    jobs, distances, source = complexity_jobs(settings, file, records)
+    done = run_jobs(jobs, settings.jobs, on_event, distances)
+    return complexity_summary(done, source) | {"scenario": settings.complexity_scenario}, done
