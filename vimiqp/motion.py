@@ -231,7 +231,10 @@ def pivot_motion(free: BaseGeometry, shape: ObjectShape, current: Pose3, pivot: 
     if abs(turn) < 1e-9:
         return None
     arm = float(np.hypot(*(x0 - pivot)))
-    n = max(1, math.ceil(1.5 * max(abs(turn) / options.max_step_rotation,
+    # Between knots the pose moves on a chord of the arc: keep its dip under the tolerance.
+    reach = arm + shape.radius + float(np.hypot(*shape.com))
+    chord_step = 2 * math.acos(max(1 - MOTION_TOLERANCE / (2 * reach), -1.0))
+    n = max(1, math.ceil(1.5 * max(abs(turn) / min(options.max_step_rotation, chord_step),
                                    abs(turn) * arm / options.max_step_translation)))
     poses = []
     for k in range(1, n + 1):

@@ -46,6 +46,7 @@ class PlannerOptions:
     weight_acceleration: float = 1e-3  # J: squared finger accelerations
     weight_margin: float = 0.1  # J: friction-cone robustness margin beta (Fig. 6)
     torque_tolerance: float = 0.04  # unpolished envelope torque error kept, x m g radius
+    coarse_segments: int = 1  # envelope pieces of the first (relaxed) solve
     polish_rounds: int = 4  # alternating exact-torque LPs before giving up
     exact_polish: bool = True  # re-solve with contact points fixed so torques are exact
     oa_iterations: int = 20  # outer-approximation rounds of the final (cost) solve

@@ -29,7 +29,7 @@ Status = Literal["optimal", "feasible", "infeasible", "time_limit"]
 
 # Measured on the contact optimisation (docs/performance.md): a small cut pool keeps HiGHS
 # from spending its time in root-node separation on these short-lived feasibility MILPs.
-HIGHS_OPTIONS: dict[str, Any] = {"mip_pool_soft_limit": 500, "threads": 1,
+HIGHS_OPTIONS: dict[str, Any] = {"mip_pool_soft_limit": 500, "threads": 1, "output_flag": False,
                                  "random_seed": 0}
 
 

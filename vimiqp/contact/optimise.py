@@ -56,8 +56,10 @@ def solve_cto(problem: CtoProblem, time_limit: float, solver: str = "highs") -> 
     torques; only if that fails is the ``mccormick_segments``-piece model solved.
     """
     deadline = time.perf_counter() + time_limit
-    if problem.options.exact_polish and problem.options.mccormick_segments > 1:
-        coarse = replace(problem, options=problem.options.with_overrides(mccormick_segments=1))
+    if problem.options.exact_polish and \
+            problem.options.mccormick_segments > problem.options.coarse_segments:
+        coarse = replace(problem, options=problem.options.with_overrides(
+            mccormick_segments=problem.options.coarse_segments))
         # A cost solve must not settle for an alternated (far from optimal) polish here.
         result = _solve_once(coarse, deadline, solver, alternate=not problem.with_cost)
         if result.status == "infeasible" or result.polished:
