@@ -144,7 +144,7 @@ def push_out(free: BaseGeometry, shape: ObjectShape, pose: np.ndarray,
     q = np.asarray(pose, dtype=float).copy()
     moved = 0.0
     for _ in range(8):
-        body = object_polygon(shape, q)
+        body = object_polygon(shape, tuple(q))
         if penetration_depth(free, body) <= PUSH_MARGIN / 4:
             return q
         overlap = body.difference(free)
@@ -160,7 +160,8 @@ def push_out(free: BaseGeometry, shape: ObjectShape, pose: np.ndarray,
         moved += length
         if moved > max_push:
             return None
-    return q if penetration_depth(free, object_polygon(shape, q)) <= MOTION_TOLERANCE else None
+    return q if penetration_depth(free, object_polygon(shape, tuple(q))) <= MOTION_TOLERANCE \
+        else None
 
 
 def _settled(free: BaseGeometry, shape: ObjectShape, start: Pose3, poses: np.ndarray
@@ -184,7 +185,7 @@ def _settled(free: BaseGeometry, shape: ObjectShape, start: Pose3, poses: np.nda
 def _refine(free: BaseGeometry, shape: ObjectShape, a: np.ndarray, b: np.ndarray,
             depth: int) -> list[np.ndarray] | None:
     """[b] if a -> b is collision-free, else the refined knots through pushed-out midpoints."""
-    if first_collision(free, shape, tuple(a), b[None, :]) is None:  # type: ignore[arg-type]
+    if first_collision(free, shape, tuple(a), b[None, :]) is None:
         return [b]
     if depth == 0:
         return None
@@ -206,7 +207,10 @@ def build_motion(free: BaseGeometry, shape: ObjectShape, current: Pose3, via: Po
         return None
     end = np.asarray(target, dtype=float)
     if options.settle_motions:
-        poses = _settled(free, shape, current, poses)
+        settled = _settled(free, shape, current, poses)
+        if settled is None:
+            return None
+        poses = settled
     elif first_collision(free, shape, current, poses) is not None:
         return None
     if poses is None or np.linalg.norm(poses[-1] - end) > 1e-9:

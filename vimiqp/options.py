@@ -59,7 +59,7 @@ class PlannerOptions:
     def __post_init__(self) -> None:
         _check(self.slices >= 1, "slices", "at least 1", self.slices)
         lo, hi = self.slice_range
-        _check(lo <= hi if self.slices > 1 else lo <= hi, "slice_range", "lo <= hi", self.slice_range)
+        _check(lo <= hi, "slice_range", "lo <= hi", self.slice_range)
         _check(self.slices == 1 or hi > lo, "slice_range", "a non-empty range", self.slice_range)
         for name in ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rotation",
                      "contact_tolerance", "slip_speed"):

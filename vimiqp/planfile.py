@@ -34,7 +34,9 @@ class FingerState:
 
 @dataclass(frozen=True)
 class ContactForce:
-    """A force (N) the environment applies at a world ``point``; ``normal`` points into the object."""
+    """A force (N) the environment applies at a world ``point``.
+
+    ``normal`` is the unit contact normal, pointing into the object."""
 
     point: Vec
     force: Vec
@@ -192,7 +194,7 @@ def plan_from_dict(data: Any, source: str = "<plan>") -> Plan:
     ground = fr.get("ground")
     return Plan(
         scenario=str(r.key(d, "scenario")),
-        status=status,
+        status=status,  # type: ignore[arg-type]  # checked against STATUSES above
         plane=str(r.key(d, "plane")),
         dt=r.number(r.key(d, "dt"), "dt", positive=True),
         gravity=r.vec(r.key(d, "gravity"), "gravity"),
@@ -239,15 +241,16 @@ class _Reader:
     def mapping(self, value: Any, key: str) -> dict[str, Any]:
         if not isinstance(value, dict):
             self.bad(key, "a mapping", value)
-        return value  # type: ignore[no-any-return]
+        return value
 
     def sequence(self, value: Any, key: str) -> list[Any]:
         if not isinstance(value, list):
             self.bad(key, "a list", value)
-        return value  # type: ignore[no-any-return]
+        return value
 
     def number(self, value: Any, key: str, positive: bool = False) -> float:
-        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        number = isinstance(value, int | float) and not isinstance(value, bool)
+        if not number or not math.isfinite(value):
             self.bad(key, "a finite number", value)
         if positive and value <= 0:
             self.bad(key, "a positive number", value)

@@ -185,7 +185,7 @@ def _try_edge(search: _Search, i: int, j: int, goal: bool) -> bool:
         search.samples_tried += 1
         sample = attempt // 2 if attempt < 2 else attempt  # tries 0 and 1: the straight line
         if 2 <= attempt < 4 and search.options.pivot_samples:
-            motion = _pivot(search, regions[j], current, goal)
+            motion = _pivot(search, regions[j], current, goal)  # type: ignore[arg-type]
         else:
             motion = _sample(search, regions[i].polygon, overlap, current, regions[j].theta,
                              sample, goal)
@@ -222,14 +222,14 @@ def _pivot(search: _Search, region: Region, current: Pose3, goal: bool) -> Motio
     return None
 
 
-def _sample(search: _Search, region, overlap, current, theta: float, attempt: int,  # type: ignore[no-untyped-def]
+def _sample(search: _Search, region, overlap, current, theta: float, attempt: int,
             goal: bool) -> Motion | None:
     t0 = time.perf_counter()
     scenario = search.scenario
     target = scenario.goal.as_tuple() if goal else \
         sample_target(overlap, current, theta, attempt, search.rng)
-    via, kind = sample_via(region, current, target, attempt, search.rng, search.options)  # type: ignore[arg-type]
-    motion = build_motion(search.free, scenario.object, current, via, target, kind,  # type: ignore[arg-type]
+    via, kind = sample_via(region, current, target, attempt, search.rng, search.options)
+    motion = build_motion(search.free, scenario.object, current, via, target, kind,
                           search.options)
     search.motion_time += time.perf_counter() - t0
     return motion

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import functools
+import signal
+import threading
 import logging
 import sys
 from collections.abc import Callable
@@ -46,18 +48,36 @@ def reports_errors(func: F) -> F:
 
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
+        interrupted = _watch_interrupts()
         try:
             return func(*args, **kwargs)
         except (ScenarioError, PlanFileError) as exc:
             fail(str(exc), EXIT_BAD_INPUT)
         except SolverError as exc:
-            fail(f"solver: {exc}", EXIT_BAD_INPUT)
+            # A Ctrl-C that lands inside HiGHS can surface as a solver error instead.
+            fail("interrupted" if interrupted.is_set() else f"solver: {exc}",
+                 EXIT_INTERRUPTED if interrupted.is_set() else EXIT_BAD_INPUT)
         except VimiqpError as exc:
             fail(str(exc), EXIT_BAD_INPUT)
         except KeyboardInterrupt:
             fail("interrupted", EXIT_INTERRUPTED)
 
     return wrapper  # type: ignore[return-value]
+
+
+def _watch_interrupts() -> threading.Event:
+    """Note every SIGINT (then raise KeyboardInterrupt as usual): the command's edge is
+    the one place that may hold this process-wide fact."""
+    seen = threading.Event()
+    if threading.current_thread() is not threading.main_thread():
+        return seen
+
+    def on_sigint(signum: int, frame: Any) -> None:
+        seen.set()
+        signal.default_int_handler(signum, frame)
+
+    signal.signal(signal.SIGINT, on_sigint)
+    return seen
 
 
 def output_dir(out: str | None, scenario_name: str) -> Path:

@@ -115,7 +115,7 @@ def add_free_space(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
 
 
 def _add_piece_family(m: pyo.ConcreteModel, P: CtoProblem, name: str, count: int,  # noqa: N803
-                      piece_at) -> None:  # type: ignore[no-untyped-def]
+                      piece_at) -> None:
     steps = list(m.S)
     moves = [(t, t + 1) for t in steps]  # the move ending at T-1 has no successor
     if P.boundary is not None:
@@ -132,7 +132,7 @@ def _add_piece_family(m: pyo.ConcreteModel, P: CtoProblem, name: str, count: int
     setattr(m, f"{name}_H", H)
     for c in m.C:
         for i, (t, u) in enumerate(moves):
-            allowed = range(count)
+            allowed: list[int] | range = range(count)
             if t < steps[0]:
                 p0 = P.boundary.positions[c]  # type: ignore[union-attr]
                 allowed = [j for j in range(count) if _contains(piece_at(j, t), p0)]
@@ -151,7 +151,7 @@ def _contains(hp: HalfPlanes, point: np.ndarray, tol: float = 1e-6) -> bool:
     return bool(np.all(hp.A @ point - hp.b <= tol))
 
 
-def _inside(cons, m, P, c, t, hp: HalfPlanes, switch) -> None:  # type: ignore[no-untyped-def]
+def _inside(cons, m, P, c, t, hp: HalfPlanes, switch) -> None:
     """A p <= b, relaxed by the smallest big-M that frees it anywhere in the bounds."""
     xmin, ymin, xmax, ymax = P.bounds
     corners = np.array([[xmin, ymin], [xmin, ymax], [xmax, ymin], [xmax, ymax]])
@@ -210,7 +210,7 @@ def add_envelope(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
     _tie_pieces(m, P, edges)
 
 
-def _mccormick_piece(m, c, t, k, lo: float, hi: float, g_max: float) -> None:  # type: ignore[no-untyped-def]
+def _mccormick_piece(m, c, t, k, lo: float, hi: float, g_max: float) -> None:
     y, s, g, w = m.y[c, t, k], m.sk[c, t, k], m.gk[c, t, k], m.wk[c, t, k]
     m.env.add(s >= lo * y)
     m.env.add(s <= hi * y)
@@ -257,19 +257,19 @@ def add_dynamics(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
                                                              ground_by_step[t]))
 
 
-def _env_force(m, P: CtoProblem, e: int, k: int):  # type: ignore[no-untyped-def]  # noqa: N803
+def _env_force(m, P: CtoProblem, e: int, k: int):  # noqa: N803
     rays = P.env_contacts[e].rays
     return sum(m.u[e, r] * rays[r][k] for r in range(len(rays)))
 
 
-def _ground_force(m, P: CtoProblem, g: int, k: int):  # type: ignore[no-untyped-def]  # noqa: N803
+def _ground_force(m, P: CtoProblem, g: int, k: int):  # noqa: N803
     fixed = P.ground[g].fixed_force
     if fixed is not None:
         return fixed[k]
     return m.gx[g] if k == 0 else m.gy[g]
 
 
-def _force(m, P: CtoProblem, t: int, k: int, envs, grounds):  # type: ignore[no-untyped-def]  # noqa: N803
+def _force(m, P: CtoProblem, t: int, k: int, envs, grounds):  # noqa: N803
     finger = sum((m.lx if k == 0 else m.ly)[c, t] for c in m.C)
     env = sum(_env_force(m, P, e, k) for e in envs)
     ground = sum(_ground_force(m, P, g, k) for g in grounds)
@@ -277,7 +277,7 @@ def _force(m, P: CtoProblem, t: int, k: int, envs, grounds):  # type: ignore[no-
     return finger + env + ground == inertial
 
 
-def _torque(m, P: CtoProblem, t: int, envs, grounds):  # type: ignore[no-untyped-def]  # noqa: N803
+def _torque(m, P: CtoProblem, t: int, envs, grounds):  # noqa: N803
     com = P.com[t]
     total = 0
     for c in m.C:
@@ -307,7 +307,7 @@ def add_symmetry_breaking(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa:
     t0 = P.first_step
     nf = len(P.facet_length)
 
-    def rank(c: int):  # type: ignore[no-untyped-def]
+    def rank(c: int):
         return sum(f * m.T[c, f, t0] for f in m.F) + nf * (1 - m.contact[c, t0])
 
     m.symmetry = pyo.Constraint(range(P.fingers - 1), rule=lambda m, c: rank(c) <= rank(c + 1))
@@ -324,8 +324,9 @@ def add_cost(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
     scale = 1.0 / np.sqrt(1 + mu * mu)  # distance to the cone's edge per unit of slack
     for c in m.C:
         for t in m.S:
-            m.margin.add(m.beta[c, t] <= scale * sum(mu * m.fn[c, f, t] - m.ft[c, f, t] for f in m.F))
-            m.margin.add(m.beta[c, t] <= scale * sum(mu * m.fn[c, f, t] + m.ft[c, f, t] for f in m.F))
+            for sign in (-1.0, 1.0):
+                slack = sum(mu * m.fn[c, f, t] + sign * m.ft[c, f, t] for f in m.F)
+                m.margin.add(m.beta[c, t] <= scale * slack)
     terms = _square_terms(m, P)
     m.Q = pyo.Set(initialize=range(len(terms)))
     m.q = pyo.Var(m.Q)
@@ -350,13 +351,13 @@ def _square_terms(m: pyo.ConcreteModel, P: CtoProblem) -> list[tuple[float, obje
             if any(b is None for b in back):
                 continue
             for axis in (0, 1):
-                acc = (_position(m, P, c, t)[axis] - 2 * back[0][axis]  # type: ignore[index]
-                       + back[1][axis]) / P.dt**2  # type: ignore[index]
+                acc = (_position(m, P, c, t)[axis] - 2 * back[0][axis]
+                       + back[1][axis]) / P.dt**2
                 terms.append((o.weight_acceleration, acc))
     return terms
 
 
-def _position(m, P: CtoProblem, c: int, t: int):  # type: ignore[no-untyped-def]  # noqa: N803
+def _position(m, P: CtoProblem, c: int, t: int):  # noqa: N803
     if t >= P.first_step:
         return (m.px[c, t], m.py[c, t])
     if P.boundary is None or t < P.first_step - 2:
