@@ -109,18 +109,31 @@ def _binaries(m: pyo.ConcreteModel) -> list[pyo.Var]:
     return [v for v in m.component_data_objects(pyo.Var) if v.is_binary() and not v.fixed]
 
 
-def _fix(variables: list[pyo.Var], integral: bool) -> None:
+Pinned = list[tuple[pyo.Var, float | None, float | None]]
+
+
+def _fix(variables: list[pyo.Var], integral: bool) -> Pinned:
+    """Pin variables at their values through their bounds, not ``Var.fix()``: the
+    persistent solver then only changes column bounds, where fixing would make it
+    rebuild every constraint that mentions them (measured: 2/3 of planning time)."""
+    saved: Pinned = []
     for v in variables:
         value = pyo.value(v)
-        v.domain = pyo.Reals if integral else v.domain
-        v.fix(round(value) if integral else value)
+        saved.append((v, v.lb, v.ub))
+        if integral:
+            value = round(value)
+            v.domain = pyo.Reals  # a QP with integer columns is refused, even pinned ones
+        v.setlb(value)
+        v.setub(value)
+    return saved
 
 
-def _unfix(variables: list[pyo.Var], integral: bool) -> None:
-    for v in variables:
-        v.unfix()
+def _unfix(saved: Pinned, integral: bool) -> None:
+    for v, lb, ub in saved:
         if integral:
             v.domain = pyo.Binary
+        v.setlb(lb)
+        v.setub(ub)
 
 
 def _polish(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
@@ -134,13 +147,13 @@ def _polish(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa
     (linear in s), each minimising the violation |w - s g|; once it is zero the
     solution is exact. With the cost, a last QP optimises J with s fixed."""
     binaries = _binaries(m)
-    _fix(binaries, integral=True)
+    pinned = _fix(binaries, integral=True)
     m.env.deactivate()  # the exact product replaces the envelope: s may leave its piece
     try:
         return _polish_fixed(m, P, session, deadline, alternate)
     finally:
         m.env.activate()
-        _unfix(binaries, integral=True)
+        _unfix(pinned, integral=True)
 
 
 def _polish_fixed(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
@@ -185,18 +198,24 @@ def _exact_solve(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  #
     """One LP (QP) with ``fixed_name`` fixed and w = s g (+ slack); the violation left,
     or None if it had no solution (then the model keeps its previous values)."""
     fixed = list(getattr(m, fixed_name).values())
-    _fix(fixed, integral=False)
+    pinned = _fix(fixed, integral=False)
     m.exact = pyo.ConstraintList()
     for c in m.C:
         for t in m.S:
-            g = sum(float(P.facet_length[f]) * m.fn[c, f, t] for f in m.F)
-            gap = sum(m.wk[c, t, k] for k in m.K) - m.s[c, t] * g
+            lengths = [float(P.facet_length[f]) for f in m.F]
+            if fixed_name == "s":  # w = s g with s pinned: linear in the forces
+                product = pyo.value(m.s[c, t]) * sum(
+                    L * m.fn[c, f, t] for L, f in zip(lengths, m.F, strict=True))
+            else:  # with the normal forces pinned: linear in s
+                product = m.s[c, t] * sum(
+                    L * pyo.value(m.fn[c, f, t]) for L, f in zip(lengths, m.F, strict=True))
+            gap = sum(m.wk[c, t, k] for k in m.K) - product
             m.exact.add(gap == (m.slack_up[c, t] - m.slack_down[c, t] if slack else 0.0))
     try:
         outcome = _solve_qp(m, session, deadline) if not slack else \
             session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
     finally:
-        _unfix(fixed, integral=False)
+        _unfix(pinned, integral=False)
         m.del_component(m.exact)
     if not outcome.has_solution:
         return None
@@ -252,7 +271,7 @@ def _outer_approximation(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSes
         if master.status == "optimal" and master.bound is not None:
             bound = master.bound if bound is None else max(bound, master.bound)
         _add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
-        _fix(binaries, integral=True)
+        pinned = _fix(binaries, integral=True)
         _set_quadratic_objective(m, P)
         upper = _solve_qp(m, session, deadline)
         if upper.has_solution:
@@ -262,7 +281,7 @@ def _outer_approximation(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSes
                 best_value = value
                 best_values = _snapshot(m)
         _restore_linear_objective(m)
-        _unfix(binaries, integral=True)
+        _unfix(pinned, integral=True)
         last = upper
         gap = _relative_gap(best_value, bound) if np.isfinite(best_value) else None
         if gap is not None and gap <= P.options.mip_gap or time.perf_counter() >= deadline:
