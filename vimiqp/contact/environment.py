@@ -112,7 +112,9 @@ def detect_contacts(scenario: Scenario, poses: np.ndarray, tolerance: float,
         for v in range(len(body)):
             for a, b, normal in edges:
                 dist, _ = _segment_distance(world[t, v], a, b)
-                if dist <= tolerance:
+                # A wall pushes along its normal only if the object lies on its side (a
+                # vertex touching a wall's end corner from beyond does not qualify).
+                if dist <= tolerance and np.min((world[t] - world[t, v]) @ normal) >= -tolerance:
                     rays, sliding = _cone_rays(normal, vel[t, v], mu, slip_speed)
                     contacts.append(EnvContact(t, tuple(world[t, v]), tuple(normal), rays, sliding))
         contacts += _corner_contacts(t, world[t], poses, corners, tolerance, mu, slip_speed, dt)
