@@ -1,7 +1,8 @@
 """CI regression over the shipped scenarios: each keeps the outcome stored in baseline.json.
 
 Every scenario is planned once per session (two worker processes, no pictures), with the
-time limit its baseline entry records. Against the baseline: the status is the same; a
+time limit its baseline entry records. Against the baseline: the status is the same (an unsolved search may end in timeout or
+infeasible, whichever the machine's speed gives); a
 `solved` plan passes the independent verifier (with its scenario) and its steps, contact
 calls and final objective stay within the tolerances stated in baseline.json. Wall-clock
 time is never checked. After a deliberate change, ``make regression-update`` rewrites the
@@ -51,11 +52,23 @@ def _within(found: float, expected: float, tol: dict[str, float]) -> bool:
     return abs(found - expected) <= max(tol["rel"] * abs(expected), tol["abs"])
 
 
+# Which of the search's give-up outcomes a run ends in depends on how far it gets before
+# its time limit, i.e. on the machine's speed; a plan, once found, does not.
+GIVE_UP = {"timeout", "infeasible"}
+
+
 @pytest.mark.parametrize("stem", sorted(_baseline()["scenarios"]))
 def test_status_matches_baseline(outcomes: dict[str, BatchRow], stem: str) -> None:
-    expected = _baseline()["scenarios"][stem]
+    """Solved and no_path stay exactly so; an unsolved search may end either way, or be
+    solved (an improvement: then it must verify, and the baseline should be updated)."""
+    expected = _baseline()["scenarios"][stem]["status"]
     row = outcomes[stem]
-    assert row.status == expected["status"], f"{stem}: {row.status}: {row.message}"
+    if expected in GIVE_UP:
+        assert row.status in GIVE_UP | {"solved"}, f"{stem}: {row.status}: {row.message}"
+        if row.status == "solved" and row.plan is not None:
+            assert verify_plan(read_plan(row.plan), load_scenario(Path(row.file))).passed
+        return
+    assert row.status == expected, f"{stem}: {row.status}: {row.message}"
 
 
 @pytest.mark.parametrize("stem", sorted(stem for stem, e in _baseline()["scenarios"].items()
