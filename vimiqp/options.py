@@ -52,6 +52,7 @@ class PlannerOptions:
     oa_iterations: int = 20  # outer-approximation rounds of the final (cost) solve
     incremental: bool = True  # solve only a window of recent steps plus the new motion
     window: int = 2  # steps of the accepted prefix left free in incremental mode
+    wide_window: int = 8  # prefix steps freed on a retry when the narrow window fails
     dwell_steps: int = 3  # rest steps before a motion on every other try (regrasping)
     chunk_steps: int = 6  # new steps per contact optimisation call in incremental mode
     cto_time_limit: float = 20.0  # seconds for one contact optimisation call

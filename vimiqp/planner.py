@@ -244,12 +244,14 @@ def _check_contacts(search: _Search, length: int, goal: bool) -> bool:
         return _solve_range(search, 0, total, goal)
     chunk = max(o.chunk_steps, 1)
     stop = min(total, length + chunk)
-    while True:
-        if not _solve_range(search, first, stop, goal and stop == total):
-            return False
-        if stop == total:
-            return True
+    ok = _solve_range(search, first, stop, goal and stop == total)
+    if not ok and o.wide_window > o.window and length > o.window:
+        # The prefix may have ended its contacts badly for this motion: free more of it.
+        ok = _solve_range(search, max(0, length - o.wide_window), stop, goal and stop == total)
+    while ok and stop < total:
         first, stop = stop, min(total, stop + chunk)
+        ok = _solve_range(search, first, stop, goal and stop == total)
+    return ok
 
 
 def _solve_range(search: _Search, first: int, stop: int, cost: bool) -> bool:
