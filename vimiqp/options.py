@@ -53,6 +53,7 @@ class PlannerOptions:
     incremental: bool = True  # solve only a window of recent steps plus the new motion
     window: int = 2  # steps of the accepted prefix left free in incremental mode
     wide_window: int = 8  # prefix steps freed on a retry when the narrow window fails
+    successor_order: str = "value"  # "value" (Sec. IV-A.3) or "random" (an ablation)
     dwell_steps: int = 3  # rest steps before a motion on every other try (regrasping)
     chunk_steps: int = 6  # new steps per contact optimisation call in incremental mode
     cto_time_limit: float = 20.0  # seconds for one contact optimisation call
@@ -70,6 +71,8 @@ class PlannerOptions:
         _check(self.mccormick_segments >= 1, "mccormick_segments", "at least 1",
                self.mccormick_segments)
         _check(self.window >= 0, "window", "0 or more", self.window)
+        _check(self.successor_order in ("value", "random"), "successor_order",
+               "'value' or 'random'", self.successor_order)
         _check(0 <= self.p_inside and 0 <= self.p_edge and self.p_inside + self.p_edge <= 1,
                "p_inside/p_edge", "probabilities summing to at most 1",
                (self.p_inside, self.p_edge))

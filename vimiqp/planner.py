@@ -146,8 +146,11 @@ def _expand(search: _Search, stack: list[_Frame]) -> _Frame | None:
     feasible motion becomes the next frame."""
     frame = stack[-1]
     on_path = frozenset(f.region for f in stack)
-    for j in successors_by_value(search.roadmap, search.values, frame.region,
-                                 on_path | frame.tried):
+    successors = list(successors_by_value(search.roadmap, search.values, frame.region,
+                                          on_path | frame.tried))
+    if search.options.successor_order == "random":  # ablation: no value-iteration guidance
+        search.rng.shuffle(successors)
+    for j in successors:
         frame.tried.add(j)
         if (frame.region, j) in search.dead:
             continue
