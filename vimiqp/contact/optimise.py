@@ -302,7 +302,7 @@ def _solve_qp(m: pyo.ConcreteModel, session: SolverSession, deadline: float) -> 
     except SolverError as exc:
         if not hasattr(m, "qp_objective"):
             raise
-        log.warning("QP with binaries fixed failed (%s); solving its linearisation", exc)
+        log.debug("QP with binaries fixed failed (%s); solving its linearisation", exc)
     _restore_linear_objective(m)
     return session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
 
