@@ -47,13 +47,10 @@ class TimedSession(SolverSession):
 
 
 def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
+    """The CPU model name, as the benchmark command reports it."""
+    from vimiqp.bench import machine_info
+
+    return str(machine_info()["cpu"])
 
 
 def carry(steps: int) -> np.ndarray:

@@ -24,14 +24,10 @@ SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 
 
 def cpu_model() -> str:
-    """The CPU model name from /proc/cpuinfo (Linux), else platform.processor()."""
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
+    """The CPU model name, as the benchmark command reports it."""
+    from vimiqp.bench import machine_info
+
+    return str(machine_info()["cpu"])
 
 
 def timed(func, *args) -> tuple[float, object]:

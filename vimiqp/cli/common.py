@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import functools
-import signal
-import threading
 import logging
+import signal
 import sys
+import threading
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar

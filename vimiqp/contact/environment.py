@@ -44,15 +44,22 @@ class GroundContact:
     fixed_force: tuple[float, float] | None
 
 
+def _loops(scenario: Scenario) -> list[tuple[np.ndarray, float]]:
+    """Every polygon of the world, counter-clockwise, with +1 where free space is inside
+    (the boundary) and -1 where it is outside (obstacles)."""
+    loops = [(scenario.environment.boundary, 1.0)]
+    loops += [(obs, -1.0) for obs in scenario.environment.obstacles]
+    out = []
+    for loop, side in loops:
+        pts = np.asarray(loop, dtype=float)
+        out.append((pts[::-1] if signed_area(loop) < 0 else pts, side))
+    return out
+
+
 def environment_edges(scenario: Scenario) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """(a, b, normal into free space) of every edge of the boundary and the obstacles."""
     edges = []
-    loops = [(scenario.environment.boundary, 1.0)]
-    loops += [(obs, -1.0) for obs in scenario.environment.obstacles]
-    for loop, side in loops:
-        pts = np.asarray(loop, dtype=float)
-        if signed_area(loop) < 0:
-            pts = pts[::-1]
+    for pts, side in _loops(scenario):
         for i in range(len(pts)):
             a, b = pts[i], pts[(i + 1) % len(pts)]
             d = (b - a) / np.linalg.norm(b - a)
@@ -63,12 +70,7 @@ def environment_edges(scenario: Scenario) -> list[tuple[np.ndarray, np.ndarray, 
 def protruding_corners(scenario: Scenario) -> list[np.ndarray]:
     """Environment corners that poke into the free space (reflex corners of the free space)."""
     corners = []
-    loops = [(scenario.environment.boundary, 1.0)]
-    loops += [(obs, -1.0) for obs in scenario.environment.obstacles]
-    for loop, side in loops:
-        pts = np.asarray(loop, dtype=float)
-        if signed_area(loop) < 0:
-            pts = pts[::-1]
+    for pts, side in _loops(scenario):
         n = len(pts)
         for i in range(n):
             prev, cur, nxt = pts[i - 1], pts[i], pts[(i + 1) % n]
