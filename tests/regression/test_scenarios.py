@@ -1,8 +1,8 @@
 """CI regression over the shipped scenarios: each keeps the outcome stored in baseline.json.
 
 Every scenario is planned once per session (two worker processes, no pictures), with the
-time limit its baseline entry records. Against the baseline: the status is the same (an unsolved search may end in timeout or
-infeasible, whichever the machine's speed gives); a
+time limit its baseline entry records. Against the baseline: the status is the same (an
+unsolved search may end in timeout or infeasible, whichever the machine's speed gives); a
 `solved` plan passes the independent verifier (with its scenario) and its steps, contact
 calls and final objective stay within the tolerances stated in baseline.json. Wall-clock
 time is never checked. After a deliberate change, ``make regression-update`` rewrites the
