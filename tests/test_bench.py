@@ -18,6 +18,7 @@ from vimiqp.bench import (
     complexity_summary,
     fit_line,
     goals_along,
+    goals_with_arc,
     machine_info,
     main_jobs,
     random_order_option,
@@ -111,6 +112,22 @@ def test_corridor_goals_are_free_spread_and_end_at_the_goal() -> None:
     assert any(abs(abs(g[2]) - math.pi / 2) < 1e-9 for g in goals)  # lying in the gap
 
 
+def test_goal_arc_lengths_grow_to_the_path_length_while_distance_from_start_need_not() -> None:
+    # The corridor path turns to -90 degrees and back: its last goal (pure translation)
+    # is nearer the start in SE(2) than goals lying in the gap, but farthest along the path.
+    scenario = load_scenario(CORRIDOR)
+    path = roadmap_path_poses(scenario)
+    picked = goals_with_arc(scenario, path, 8)
+    rho = scenario.object.radius_of_gyration
+    total = sum(se2_distance(a, b, rho) for a, b in zip(path, path[1:], strict=False))
+    arcs = [a for _, a in picked]
+    assert arcs == sorted(arcs) and arcs[-1] == pytest.approx(total)
+    start = scenario.start.as_tuple()
+    direct = [se2_distance(start, g, rho) for g, _ in picked]
+    assert all(d <= a + 1e-9 for d, a in zip(direct, arcs, strict=True))  # triangle inequality
+    assert direct[-1] < max(direct)
+
+
 def test_complexity_fits_only_solved_goals_and_judges_linearity() -> None:
     records = [dataclasses.replace(_run("solved", 2.0 * d, variant="complexity",
                                         nodes_explored=int(4 * d) + 1, cto_calls=int(10 * d),
@@ -123,6 +140,21 @@ def test_complexity_fits_only_solved_goals_and_judges_linearity() -> None:
     assert c["fits"]["cto_calls"]["slope"] == pytest.approx(10.0)
     assert c["fits"]["cto_calls"]["linear"] and not c["fits"]["value_iterations"]["linear"]
     assert [p["distance"] for p in c["points"]] == sorted(p["distance"] for p in c["points"])
+    assert c["fits_along_path"] is None  # no path distances recorded
+
+
+def test_complexity_along_the_path_is_fitted_on_its_own_axis() -> None:
+    # Distance from the start rises then falls back (a turn away and back); the counter
+    # grows with the distance along the path: linear there, not against the start distance.
+    along = (0.3, 0.6, 0.9, 1.2, 1.5, 1.8)
+    direct = (0.3, 0.6, 0.9, 0.8, 0.5, 0.4)
+    records = [dataclasses.replace(_run("solved", 3.0, variant="complexity",
+                                        cto_calls=int(round(10 * a))), distance=d,
+                                   path_distance=a) for a, d in zip(along, direct, strict=True)]
+    c = complexity_summary(records, "synthetic")
+    assert c["fits_along_path"]["cto_calls"]["slope"] == pytest.approx(10.0)
+    assert c["fits_along_path"]["cto_calls"]["linear"]
+    assert not c["fits"]["cto_calls"]["linear"]
 
 
 def test_complexity_plot_is_a_png_with_four_panels_wide(tmp_path: Path) -> None:
@@ -134,6 +166,11 @@ def test_complexity_plot_is_a_png_with_four_panels_wide(tmp_path: Path) -> None:
     assert header[:8] == b"\x89PNG\r\n\x1a\n"
     width, height = int.from_bytes(header[16:20], "big"), int.from_bytes(header[20:24], "big")
     assert width > 3 * height  # four panels side by side, as written
+    with_path = c | {"fits_along_path": c["fits"],
+                     "points": [p | {"path_distance": p["distance"]} for p in c["points"]]}
+    header = draw_complexity(with_path, tmp_path / "two.png", dpi=50).read_bytes()[:24]
+    w2, h2 = int.from_bytes(header[16:20], "big"), int.from_bytes(header[20:24], "big")
+    assert w2 == width and h2 > 1.8 * height  # a second row against the path distance
 
 
 def test_machine_info_names_the_machine_and_solver_stack() -> None:

@@ -78,7 +78,8 @@ class BenchJob(BatchJob):
 @dataclass(frozen=True)
 class RunRecord:
     """One plan: its status (a plan status, ``error`` or ``bad_input``) and statistics.
-    Times in seconds; ``distance`` (m) is the goal's SE(2) distance from the start."""
+    Times in seconds; ``distance`` (m) is the goal's SE(2) distance from the start,
+    ``path_distance`` (m) how far along the source path the goal lies."""
 
     scenario: str
     variant: str
@@ -96,6 +97,7 @@ class RunRecord:
     value_iterations: int = 0
     goal: Pose3 | None = None
     distance: float | None = None
+    path_distance: float | None = None  # m, SE(2) arc length along the path the goal was taken from
     message: str = ""
     plan: str | None = None
 
@@ -202,7 +204,8 @@ def bench_work(job: BenchJob, events: Any = None) -> BatchRow:
                         message=f"{type(exc).__name__}: {one_line(exc)}")
 
 
-def record_from_row(row: BatchRow, job: BenchJob, distance: float | None = None) -> RunRecord:
+def record_from_row(row: BatchRow, job: BenchJob, distance: float | None = None,
+                    path_distance: float | None = None) -> RunRecord:
     """A run's record: the batch row plus the counters of its plan file's stats."""
     stats: dict[str, Any] = {}
     if row.plan is not None:
@@ -219,18 +222,21 @@ def record_from_row(row: BatchRow, job: BenchJob, distance: float | None = None)
         roadmap_time_s=float(stats.get("roadmap_time_s", 0.0)), steps=row.steps,
         cto_calls=row.cto_calls, nodes_explored=int(stats.get("nodes_explored", 0)),
         value_iterations=int(stats.get("value_iterations", 0)), goal=job.goal,
-        distance=distance, message=row.message, plan=row.plan)
+        distance=distance, path_distance=path_distance, message=row.message, plan=row.plan)
 
 
 def run_jobs(jobs: Sequence[BenchJob], workers: int, on_event: OnEvent | None = None,
-             distances: Sequence[float | None] | None = None) -> list[RunRecord]:
+             distances: Sequence[float | None] | None = None,
+             path_distances: Sequence[float | None] | None = None) -> list[RunRecord]:
     """Run the jobs in ``workers`` processes; one record per job, in order."""
     if not jobs:
         return []
     work: Callable[[Any, Any], BatchRow] = bench_work
     rows = run_batch(jobs, workers, on_event, work=work)
     dist = list(distances) if distances is not None else [None] * len(jobs)
-    return [record_from_row(r, j, d) for r, j, d in zip(rows, jobs, dist, strict=True)]
+    along = list(path_distances) if path_distances is not None else [None] * len(jobs)
+    return [record_from_row(r, j, d, a)
+            for r, j, d, a in zip(rows, jobs, dist, along, strict=True)]
 
 
 def _median(values: Sequence[float]) -> float | None:
@@ -312,6 +318,14 @@ def goals_along(scenario: Scenario, path: Sequence[Sequence[float]], count: int
     """``count`` poses spread evenly by SE(2) arc length along the polyline ``path`` of
     poses (start excluded, its last pose last), each free of the environment: a sample in
     collision is replaced by the nearest free vertex of the path not yet chosen."""
+    return tuple(pose for pose, _ in goals_with_arc(scenario, path, count))
+
+
+def goals_with_arc(scenario: Scenario, path: Sequence[Sequence[float]], count: int
+                   ) -> tuple[tuple[Pose3, float], ...]:
+    """The goals of ``goals_along``, each with its SE(2) arc length (m) along ``path``:
+    a task that turns away and back (the corridor) brings late goals closer to the start
+    than early ones, so effort is also compared against how far along the path they are."""
     from vimiqp.geometry.collision import free_space, pose_is_free
 
     pts = np.asarray(path, dtype=float).reshape(-1, 3)
@@ -324,15 +338,18 @@ def goals_along(scenario: Scenario, path: Sequence[Sequence[float]], count: int
         return pose not in chosen and pose_is_free(free, scenario.object, pose, tol)
 
     chosen: list[Pose3] = []
+    arcs: list[float] = []
     for k in range(1, count + 1):
         s = arc[-1] * k / count
         pose: Pose3 | None = _pose([np.interp(s, arc, pts[:, i]) for i in range(3)])
         if pose is None or not ok(pose, chosen):
             nearest = sorted(range(1, len(pts)), key=lambda v: abs(arc[v] - s))
-            pose = next((_pose(pts[v]) for v in nearest if ok(_pose(pts[v]), chosen)), None)
+            vertex = next((v for v in nearest if ok(_pose(pts[v]), chosen)), None)
+            pose, s = (None, s) if vertex is None else (_pose(pts[vertex]), arc[vertex])
         if pose is not None:
             chosen.append(pose)
-    return tuple(chosen)
+            arcs.append(float(s))
+    return tuple(zip(chosen, arcs, strict=True))
 
 
 def _pose(values: Sequence[float]) -> Pose3:
@@ -353,9 +370,10 @@ def roadmap_path_poses(scenario: Scenario) -> tuple[Pose3, ...]:
 
 
 def complexity_jobs(settings: BenchSettings, file: str, records: Sequence[RunRecord]
-                    ) -> tuple[list[BenchJob], list[float], str]:
-    """The intermediate-goal jobs of Fig. 9 on ``file``, their distances from the start and
-    where the goals came from (a solved plan of the benchmark, else the roadmap)."""
+                    ) -> tuple[list[BenchJob], list[float], list[float], str]:
+    """The intermediate-goal jobs of Fig. 9 on ``file``, their distances from the start,
+    their arc lengths along the source path (m) and where the goals came from (a solved
+    plan of the benchmark, else the roadmap)."""
     scenario = load_scenario(file)
     solved = sorted((r for r in records if r.scenario == scenario.name
                      and r.variant == "default" and r.success and r.plan), key=lambda r: r.seed)
@@ -365,33 +383,43 @@ def complexity_jobs(settings: BenchSettings, file: str, records: Sequence[RunRec
     else:
         path = roadmap_path_poses(scenario)
         source = "region centres of the roadmap's best region path (no run solved)"
-    goals = goals_along(scenario, path, settings.goals) if len(path) > 1 else ()
+    picked = goals_with_arc(scenario, path, settings.goals) if len(path) > 1 else ()
+    goals, along = [g for g, _ in picked], [a for _, a in picked]
     rho, start = scenario.object.radius_of_gyration, scenario.start.as_tuple()
     jobs = [BenchJob(file=file, out=_run_dir(settings, "complexity", f"goal{k:02d}"), seed=0,
                      time_limit=settings.time_limit, render=False, variant="complexity",
                      goal=g) for k, g in enumerate(goals)]
-    return jobs, [se2_distance(start, g, rho) for g in goals], source
+    return jobs, [se2_distance(start, g, rho) for g in goals], along, source
 
 
 def complexity_summary(records: Sequence[RunRecord], source: str) -> dict[str, Any]:
-    """Fig. 9: each counter against the goal's distance, a line fitted over the successful
-    goals (all goals when fewer than 3 succeed), its slope (per metre) and R^2."""
+    """Fig. 9: each counter against the goal's SE(2) distance from the start (the paper's
+    axis; ``fits``) and, when known, against its distance along the path
+    (``fits_along_path``): a line fitted over the successful goals (all goals when fewer
+    than 3 succeed), its slope (per metre) and R^2."""
     points = sorted((r for r in records if r.distance is not None),
                     key=lambda r: r.distance or 0.0)
     good = [r for r in points if r.success]
     basis = good if len(good) >= 3 else points
-    fits: dict[str, Any] = {}
-    for name in (*COUNTERS, "planning_time_s"):
-        fit = fit_line([r.distance or 0.0 for r in basis],
-                       [float(getattr(r, name) or 0.0) for r in basis])
-        fits[name] = None if fit is None else dataclasses.asdict(fit) | {
-            "linear": fit.r2 is not None and fit.r2 >= LINEAR_R2 and len(good) >= 3}
+    along = all(r.path_distance is not None for r in basis)
     return {"goal_source": source, "goals": len(points), "successes": len(good),
             "fitted_on": "successful goals" if basis is good else "all goals (< 3 succeeded)",
-            "linear_r2_threshold": LINEAR_R2, "fits": fits,
-            "points": [{"goal": r.goal, "distance": r.distance, "status": r.status,
+            "linear_r2_threshold": LINEAR_R2, "fits": _fits(basis, "distance", len(good)),
+            "fits_along_path": _fits(basis, "path_distance", len(good)) if along else None,
+            "points": [{"goal": r.goal, "distance": r.distance,
+                        "path_distance": r.path_distance, "status": r.status,
                         "success": r.success, "time_s": r.planning_time_s,
                         **{c: getattr(r, c) for c in COUNTERS}} for r in points]}
+
+
+def _fits(basis: Sequence[RunRecord], axis: str, successes: int) -> dict[str, Any]:
+    fits: dict[str, Any] = {}
+    for name in (*COUNTERS, "planning_time_s"):
+        fit = fit_line([getattr(r, axis) or 0.0 for r in basis],
+                       [float(getattr(r, name) or 0.0) for r in basis])
+        fits[name] = None if fit is None else dataclasses.asdict(fit) | {
+            "linear": fit.r2 is not None and fit.r2 >= LINEAR_R2 and successes >= 3}
+    return fits
 
 
 def _run_dir(settings: BenchSettings, variant: str, name: str) -> str:
@@ -442,6 +470,6 @@ def _complexity(settings: BenchSettings, records: Sequence[RunRecord],
                 None)
     if file is None:
         return {"skipped": f"{settings.complexity_scenario} is not among the scenarios"}, []
-    jobs, distances, source = complexity_jobs(settings, file, records)
-    done = run_jobs(jobs, settings.jobs, on_event, distances)
+    jobs, distances, along, source = complexity_jobs(settings, file, records)
+    done = run_jobs(jobs, settings.jobs, on_event, distances, along)
     return complexity_summary(done, source) | {"scenario": settings.complexity_scenario}, done

@@ -1,6 +1,7 @@
 """Outputs of ``vimiqp bench``: the Markdown tables (timing against the paper, ablations,
 complexity fits) and the complexity plot in the style of the paper's Fig. 9 (each counter
-against the goal's SE(2) distance from the start, with its fitted line and slope).
+against the goal's SE(2) distance from the start, with its fitted line and slope; a second
+row against the goal's distance along the path it was taken from, when known).
 
 The tables are plain strings; matplotlib is imported only by the plot, on an Agg canvas.
 """
@@ -77,18 +78,28 @@ def complexity_markdown(complexity: dict[str, Any]) -> str:
     lines = [f"Goals: {complexity['goals']} along the {complexity['scenario']} task "
              f"({complexity['goal_source']}); {complexity['successes']} solved and verified; "
              f"fitted on {complexity['fitted_on']}.", "",
-             "| distance m | status | N_VI | N_N | N_MIP | time s |", "|---|---|---|---|---|---|"]
+             "| distance m | along path m | status | N_VI | N_N | N_MIP | time s |",
+             "|---|---|---|---|---|---|---|"]
     for p in complexity["points"]:
-        lines.append(f"| {p['distance']:.3f} | {p['status']} | {p['value_iterations']} "
-                     f"| {p['nodes_explored']} | {p['cto_calls']} | {_num(p['time_s'], '.1f')} |")
-    lines += ["", "| counter | slope per m | intercept | R^2 | linear |", "|---|---|---|---|---|"]
-    for name, fit in complexity["fits"].items():
+        lines.append(f"| {p['distance']:.3f} | {_num(p.get('path_distance'), '.3f')} "
+                     f"| {p['status']} | {p['value_iterations']} | {p['nodes_explored']} "
+                     f"| {p['cto_calls']} | {_num(p['time_s'], '.1f')} |")
+    for key, axis in (("fits", "SE(2) distance from the start"),
+                      ("fits_along_path", "distance along the path")):
+        if complexity.get(key):
+            lines += ["", f"Fits against the {axis}:", ""] + _fit_table(complexity[key])
+    return "\n".join(lines) + "\n"
+
+
+def _fit_table(fits: dict[str, Any]) -> list[str]:
+    lines = ["| counter | slope per m | intercept | R^2 | linear |", "|---|---|---|---|---|"]
+    for name, fit in fits.items():
         if fit is None:
             lines.append(f"| {name} | n/a | n/a | n/a | n/a |")
             continue
         lines.append(f"| {name} | {fit['slope']:.3g} | {fit['intercept']:.3g} "
                      f"| {_num(fit['r2'], '.2f')} | {'yes' if fit['linear'] else 'no'} |")
-    return "\n".join(lines) + "\n"
+    return lines
 
 
 def machine_line(machine: dict[str, Any]) -> str:
@@ -113,33 +124,44 @@ def results_markdown(result: BenchResult) -> str:
 
 
 def draw_complexity(complexity: dict[str, Any], path: Path, dpi: float = 110) -> Path:
-    """Write the Fig. 9 style plot (PNG): one panel per counter and one for the time."""
+    """Write the Fig. 9 style plot (PNG): one panel per counter and one for the time,
+    against the distance from the start; a second row against the distance along the path
+    when the results have it."""
     from vimiqp.render.style import new_figure, temporary_sibling
 
     names = (*COUNTERS, "planning_time_s")
-    fig = new_figure(4.0 * len(names), 3.6, dpi)
+    rows = [("distance", "fits", "SE(2) distance from the start (m)")]
+    if complexity.get("fits_along_path"):
+        rows.append(("path_distance", "fits_along_path", "SE(2) distance along the path (m)"))
+    fig = new_figure(4.0 * len(names), 3.6 * len(rows), dpi)
     points = complexity.get("points", [])
-    for k, name in enumerate(names):
-        ax = fig.add_subplot(1, len(names), k + 1)
-        for success, colour, label in ((True, SUCCESS_COLOUR, "solved"),
-                                       (False, FAILURE_COLOUR, "not solved")):
-            sel = [p for p in points if p["success"] == success]
-            ax.scatter([p["distance"] for p in sel],
-                       [float(p[name.replace("planning_", "")] or 0) for p in sel],
-                       color=colour, marker="o" if success else "x", label=label, zorder=3)
-        _draw_fit(ax, complexity["fits"].get(name), [p["distance"] for p in points])
-        ax.set_xlabel("SE(2) distance from the start (m)")
-        ax.set_ylabel(COUNTER_LABELS[name])
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+    for row, (axis, key, xlabel) in enumerate(rows):
+        for k, name in enumerate(names):
+            ax = fig.add_subplot(len(rows), len(names), row * len(names) + k + 1)
+            _draw_panel(ax, points, axis, name, complexity[key].get(name))
+            ax.set_xlabel(xlabel)
+            ax.set_ylabel(COUNTER_LABELS[name])
     fig.suptitle(f"Complexity on {complexity.get('scenario', '?')} "
                  f"(fitted on {complexity.get('fitted_on', '?')})", fontsize=10)
-    fig.tight_layout(rect=(0, 0, 1, 0.93))
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.07 / len(rows)))
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = temporary_sibling(path)
     fig.savefig(tmp)
     os.replace(tmp, path)
     return path
+
+
+def _draw_panel(ax: Any, points: Sequence[dict[str, Any]], axis: str, name: str,
+                fit: dict[str, Any] | None) -> None:
+    for success, colour, label in ((True, SUCCESS_COLOUR, "solved"),
+                                   (False, FAILURE_COLOUR, "not solved")):
+        sel = [p for p in points if p["success"] == success]
+        ax.scatter([p[axis] for p in sel],
+                   [float(p[name.replace("planning_", "")] or 0) for p in sel],
+                   color=colour, marker="o" if success else "x", label=label, zorder=3)
+    _draw_fit(ax, fit, [p[axis] for p in points])
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
 
 
 def _draw_fit(ax: Any, fit: dict[str, Any] | None, xs: Sequence[float]) -> None:
