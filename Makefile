@@ -41,7 +41,7 @@ cto-bench: install
 	$(BIN)/python benchmarks/cto_bench.py
 
 # The paper's experiments measured here: timing table, complexity (Fig. 9), ablations.
-# Writes outputs/bench/results.{json,md} and complexity.png; about 12 minutes on 2 cores.
+# Writes outputs/bench/results.{json,md} and complexity.png; about 7 minutes on 2 cores.
 bench: install
 	$(BIN)/vimiqp bench
 
