@@ -31,7 +31,10 @@ from vimiqp.verify import verify_plan
 
 ROOT = Path(__file__).resolve().parent.parent
 VIMIQP = Path(sys.executable).with_name("vimiqp")
-HARD = ROOT / "scenarios" / "corridor.yaml"  # times out at 90 s: still planning when hit
+# The sagittal unpeg does not solve (infeasible after ~200 s, docs/performance.md): it is
+# still planning when interrupted, and a 3 s limit always ends it as a timeout. If it ever
+# solves quickly, pick another scenario that does not.
+HARD = ROOT / "scenarios" / "unpeg.yaml"
 
 
 def _interrupt(args: list[str], after_s: float) -> subprocess.CompletedProcess[str]:
@@ -73,8 +76,7 @@ def test_ctrl_c_during_plan_exits_130_and_writes_nothing(tmp_path: Path) -> None
 
 
 def test_ctrl_c_during_batch_stops_workers_and_writes_no_summary(tmp_path: Path) -> None:
-    scenarios = [str(HARD), str(ROOT / "scenarios" / "t-unpeg.yaml"),
-                 str(ROOT / "scenarios" / "unpeg.yaml")]
+    scenarios = [str(HARD), str(ROOT / "scenarios" / "t-unpeg.yaml")]  # t-unpeg: ~11 s
     done = _interrupt(["batch", *scenarios, "--jobs", "2", "--out", str(tmp_path)],
                       after_s=5.0)
     assert done.returncode == 130, done.stderr
@@ -84,14 +86,14 @@ def test_ctrl_c_during_batch_stops_workers_and_writes_no_summary(tmp_path: Path)
 
 
 def test_time_limit_is_honoured(tmp_path: Path) -> None:
-    """corridor needs far more than 3 s: the plan is a timeout saying what it explored,
+    """The sagittal unpeg needs far more than 3 s: the plan is a timeout saying what it explored,
     back within 6 s (the slack is the last contact solve and model building)."""
     started = time.perf_counter()
     result = CliRunner().invoke(cli, ["plan", str(HARD), "--time-limit", "3", "--no-render",
                                       "--out", str(tmp_path), "-q"])
     elapsed = time.perf_counter() - started
     assert result.exit_code == 1, result.output
-    written = json.loads((tmp_path / "corridor" / "plan.json").read_text())
+    written = json.loads((tmp_path / "unpeg" / "plan.json").read_text())
     assert written["status"] == "timeout" and written["steps"] == []
     assert "time limit of 3 s" in written["message"] and "edges" in written["message"]
     assert elapsed < 6.0, f"took {elapsed:.1f} s for a 3 s limit"
