@@ -72,7 +72,9 @@ class _Search:
     progress: Progress | None
     free: Any = None
     trajectory: Trajectory = field(default_factory=Trajectory)
-    dead: set[tuple[int, int]] = field(default_factory=set)
+    # Failed edges, keyed by the region path that reached them: an edge that failed from
+    # one arrival (pose, contacts) may work from another, so it is only dead on that path.
+    dead: set[tuple[tuple[int, ...], int]] = field(default_factory=set)
     failures: Counter[str] = field(default_factory=Counter)
     cto_calls: int = 0
     cto_build: float = 0.0
@@ -146,18 +148,19 @@ def _expand(search: _Search, stack: list[_Frame]) -> _Frame | None:
     feasible motion becomes the next frame."""
     frame = stack[-1]
     on_path = frozenset(f.region for f in stack)
+    path = tuple(f.region for f in stack)
     successors = list(successors_by_value(search.roadmap, search.values, frame.region,
                                           on_path | frame.tried))
     if search.options.successor_order == "random":  # ablation: no value-iteration guidance
         search.rng.shuffle(successors)
     for j in successors:
         frame.tried.add(j)
-        if (frame.region, j) in search.dead:
+        if (path, j) in search.dead:
             continue
         search.edges_tried += 1
         if _try_edge(search, frame.region, j, goal=False):
             return _Frame(j, len(search.trajectory))
-        search.dead.add((frame.region, j))  # V(E_ij) = inf (Sec. IV-A.3)
+        search.dead.add((path, j))  # V(E_ij) = inf (Sec. IV-A.3), for this path
         log.debug("edge %d -> %d failed", frame.region, j)
     return None
 
@@ -166,7 +169,7 @@ def _backtrack(search: _Search, stack: list[_Frame]) -> None:
     """Pop the region and its motion; the parent goes on with its other successors."""
     frame = stack.pop()
     if stack:
-        search.dead.add((stack[-1].region, frame.region))
+        search.dead.add((tuple(f.region for f in stack), frame.region))
         search.trajectory.truncate(stack[-1].length)
     log.debug("backtrack from region %d", frame.region)
 
