@@ -32,9 +32,6 @@ SampleKind = Literal["straight", "inside", "edge", "vertex", "pivot"]
 # inside the 1e-3 m that plan-format rule 2 allows, so a plan passes `verify`.
 MOTION_TOLERANCE = 5e-4
 CHECK_STEP = 2e-3  # no object point moves more than this (m) between collision checks
-PUSH_MARGIN = 2e-4  # a pushed-out knot rests this far (m) above the surface: inside the
-# contact tolerance, so the surface still carries it, and room for the chord's dip
-PUSH_LIMIT = 0.05  # metres a knot may be pushed before the sample counts as colliding
 
 
 @dataclass(frozen=True)
@@ -94,7 +91,7 @@ def _uniform_in(geometry: BaseGeometry, rng: np.random.Generator) -> tuple[float
     return c.x, c.y
 
 
-def knots(waypoints: list[Pose3], options: PlannerOptions, radius: float) -> np.ndarray:
+def knots(waypoints: list[Pose3], options: PlannerOptions) -> np.ndarray:
     """Knots along the legs between waypoints (excluding the first waypoint), each leg
     eased (smoothstep) so it starts and ends at rest; the per-step move respects the
     translation and rotation bounds."""
@@ -133,88 +130,15 @@ def first_collision(free: BaseGeometry, shape: ObjectShape, start: Pose3, poses:
     return None
 
 
-def push_out(free: BaseGeometry, shape: ObjectShape, pose: np.ndarray,
-             max_push: float = PUSH_LIMIT) -> np.ndarray | None:
-    """The pose translated out of the environment, to rest on the surface it sank into
-    (None if that takes more than ``max_push`` metres).
-
-    Interpolating poses in (x, y, theta) turns a pivot about a corner into a chord that
-    dips into the floor; pushing each knot back out along the shortest way keeps the
-    corner on the surface, so the sampled motion pivots or slides along it instead."""
-    q = np.asarray(pose, dtype=float).copy()
-    moved = 0.0
-    for _ in range(8):
-        body = object_polygon(shape, tuple(q))
-        if penetration_depth(free, body) <= PUSH_MARGIN / 4:
-            return q
-        overlap = body.difference(free)
-        points = shapely.points(shapely.get_coordinates(overlap))
-        depths = shapely.distance(free, points)
-        deepest = points[int(np.argmax(depths))]
-        target = nearest_points(free.boundary, deepest)[0]
-        step = np.array([target.x - deepest.x, target.y - deepest.y])
-        length = float(np.hypot(*step))
-        if length < 1e-12:
-            return q
-        q[:2] += step * (1 + PUSH_MARGIN / length)
-        moved += length
-        if moved > max_push:
-            return None
-    return q if penetration_depth(free, object_polygon(shape, tuple(q))) <= MOTION_TOLERANCE \
-        else None
-
-
-def _settled(free: BaseGeometry, shape: ObjectShape, start: Pose3, poses: np.ndarray
-             ) -> np.ndarray | None:
-    """Knots pushed out of the environment, with a pushed-out midpoint inserted where the
-    straight interpolation between two knots still dips in; None if that fails."""
-    out: list[np.ndarray] = []
-    previous = np.asarray(start, dtype=float)
-    for pose in poses:
-        q = push_out(free, shape, pose)
-        if q is None:
-            return None
-        segment = _refine(free, shape, previous, q, depth=3)
-        if segment is None:
-            return None
-        out.extend(segment)
-        previous = q
-    return np.array(out).reshape(-1, 3)
-
-
-def _refine(free: BaseGeometry, shape: ObjectShape, a: np.ndarray, b: np.ndarray,
-            depth: int) -> list[np.ndarray] | None:
-    """[b] if a -> b is collision-free, else the refined knots through pushed-out midpoints."""
-    if first_collision(free, shape, tuple(a), b[None, :]) is None:
-        return [b]
-    if depth == 0:
-        return None
-    mid = push_out(free, shape, (a + b) / 2)
-    if mid is None:
-        return None
-    first = _refine(free, shape, a, mid, depth - 1)
-    second = _refine(free, shape, mid, b, depth - 1)
-    return None if first is None or second is None else first + second
-
-
 def build_motion(free: BaseGeometry, shape: ObjectShape, current: Pose3, via: Pose3,
                  target: Pose3, kind: SampleKind, options: PlannerOptions) -> Motion | None:
-    """The knots current -> via -> target, settled on the surfaces they would sink into;
-    None if the object would collide anyway."""
+    """The knots current -> via -> target, or None if the object would collide."""
     waypoints = [current, via, target] if kind != "straight" else [current, target]
-    poses = knots(waypoints, options, shape.radius)
+    poses = knots(waypoints, options)
     if len(poses) == 0:
         return None
-    end = np.asarray(target, dtype=float)
-    if options.settle_motions:
-        settled = _settled(free, shape, current, poses)
-        if settled is None:
-            return None
-        poses = settled
-    elif first_collision(free, shape, current, poses) is not None:
+    if first_collision(free, shape, current, poses) is not None:
         return None
-    if poses is None or np.linalg.norm(poses[-1] - end) > 1e-9:
-        return None  # the target itself must stay exact (the goal pose, a region's pose)
     return Motion(poses, via, target, kind)
 
 

@@ -34,7 +34,6 @@ class PlannerOptions:
     # --- motion level ---
     max_step_translation: float = 0.1  # metres the object may move in one step
     max_step_rotation: float = math.radians(20.0)  # radians it may turn in one step
-    settle_motions: bool = False  # push knots that dip into a surface back onto it
     pivot_samples: bool = True  # also try turning about a touching corner (tries 2-3)
     p_inside: float = 0.5  # p1 of Sec. IV-B: sample inside the region
     p_edge: float = 0.375  # p2: sample on an edge; the rest on a vertex

@@ -265,7 +265,7 @@ def _solve_range(search: _Search, first: int, stop: int, cost: bool) -> bool:
     o = search.options
     offset = max(0, first - 2)
     poses = search.trajectory.array()[offset:stop]
-    boundary = search.trajectory.boundary(first, search.scenario.fingers.count)
+    boundary = search.trajectory.boundary(first)
     problem = build_problem(search.scenario, poses, o, first_step=first - offset,
                             boundary=boundary, with_cost=cost)
     result = solve_cto(problem, min(search.remaining(), o.cto_time_limit), o.solver)

@@ -44,7 +44,7 @@ class Trajectory:
     def array(self) -> np.ndarray:
         return np.array(self.poses).reshape(-1, 3)
 
-    def boundary(self, first_step: int, fingers: int) -> FingerBoundary | None:
+    def boundary(self, first_step: int) -> FingerBoundary | None:
         """Finger state before ``first_step`` for an incremental solve (None at 0)."""
         if first_step == 0:
             return None

@@ -99,10 +99,9 @@ def _cone_rays(normal: np.ndarray, slip: np.ndarray, mu: float, slip_speed: floa
     return (tuple(normal + mu * tangent), tuple(normal - mu * tangent)), False
 
 
-def detect_contacts(scenario: Scenario, poses: np.ndarray, tolerance: float,
+def detect_contacts(scenario: Scenario, poses: np.ndarray, dt: float, tolerance: float,
                     slip_speed: float) -> tuple[EnvContact, ...]:
     """All environment contacts along the trajectory (poses: T x 3, world frame)."""
-    dt = scenario.planner.dt
     mu = scenario.friction.environment
     body = np.asarray(scenario.object.vertices, dtype=float)
     world = body_points_world(body, poses)
@@ -154,7 +153,7 @@ def _material_velocity(point: np.ndarray, poses: np.ndarray, t: int, dt: float) 
     return (point - before) / dt
 
 
-def ground_contacts(scenario: Scenario, poses: np.ndarray, slip_speed: float,
+def ground_contacts(scenario: Scenario, poses: np.ndarray, dt: float, slip_speed: float,
                     gravity: float = 9.81) -> tuple[GroundContact, ...]:
     """Table friction at every object vertex (traversal plane only; Sec. VI-B)."""
     if scenario.plane != "traversal":
@@ -164,7 +163,7 @@ def ground_contacts(scenario: Scenario, poses: np.ndarray, slip_speed: float,
     world = body_points_world(body, poses)
     out = []
     for v in range(len(body)):
-        vel = backward_velocity(world[:, v], scenario.planner.dt)
+        vel = backward_velocity(world[:, v], dt)
         for t in range(len(poses)):
             speed = float(np.linalg.norm(vel[t]))
             fixed = tuple(-bound * vel[t] / speed) if speed > slip_speed else None

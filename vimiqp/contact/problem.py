@@ -109,9 +109,9 @@ def build_problem(scenario: Scenario, poses: np.ndarray, options: PlannerOptions
         angular_acceleration=kin.angular_acceleration,
         facet_a=a, facet_b=b, facet_normal=normal, facet_tangent=tangent,
         facet_length=length[0],
-        env_contacts=detect_contacts(scenario, poses, options.contact_tolerance,
+        env_contacts=detect_contacts(scenario, poses, options.dt, options.contact_tolerance,
                                      options.slip_speed),
-        ground=ground_contacts(scenario, poses, options.slip_speed),
+        ground=ground_contacts(scenario, poses, options.dt, options.slip_speed),
         world_pieces=world_pieces(scenario, ws, options.finger_radius),
         object_pieces=object_pieces(shape.vertices),
         bounds=tuple(float(v) for v in ws.bounds),  # type: ignore[arg-type]
