@@ -46,7 +46,7 @@ class PlannerOptions:
     weight_margin: float = 0.1  # J: friction-cone robustness margin beta (Fig. 6)
     torque_tolerance: float = 0.04  # unpolished envelope torque error kept, x m g radius
     coarse_segments: int = 1  # envelope pieces of the first (relaxed) solve
-    polish_rounds: int = 4  # alternating exact-torque LPs before giving up
+    polish_rounds: int = 6  # linearised exact-torque LPs (trust radius halved) before giving up
     exact_polish: bool = True  # re-solve with contact points fixed so torques are exact
     oa_iterations: int = 20  # outer-approximation rounds of the final (cost) solve
     incremental: bool = True  # solve only a window of recent steps plus the new motion

@@ -250,14 +250,23 @@ def _check_contacts(search: _Search, length: int, goal: bool) -> bool:
         return _solve_range(search, 0, total, goal)
     chunk = max(o.chunk_steps, 1)
     stop = min(total, length + chunk)
-    ok = _solve_range(search, first, stop, goal and stop == total)
-    if not ok and o.wide_window > o.window and length > o.window:
-        # The prefix may have ended its contacts badly for this motion: free more of it.
-        ok = _solve_range(search, max(0, length - o.wide_window), stop, goal and stop == total)
+    ok = _solve_chunk(search, first, length, stop, goal and stop == total)
     while ok and stop < total:
         first, stop = stop, min(total, stop + chunk)
-        ok = _solve_range(search, first, stop, goal and stop == total)
+        ok = _solve_chunk(search, first, first, stop, goal and stop == total)
     return ok
+
+
+def _solve_chunk(search: _Search, first: int, fixed_end: int, stop: int, cost: bool) -> bool:
+    """Solve steps first..stop-1; if that fails, retry once with ``wide_window`` steps
+    before ``fixed_end`` freed: the steps already solved may have ended their contacts
+    badly for what follows (a chunk does not see the next one)."""
+    o = search.options
+    if _solve_range(search, first, stop, cost):
+        return True
+    wide = max(0, fixed_end - o.wide_window)
+    return wide < first and o.wide_window > o.window and \
+        _solve_range(search, wide, stop, cost)
 
 
 def _solve_range(search: _Search, first: int, stop: int, cost: bool) -> bool:

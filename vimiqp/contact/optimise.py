@@ -60,17 +60,17 @@ def solve_cto(problem: CtoProblem, time_limit: float, solver: str = "highs") -> 
             problem.options.mccormick_segments > problem.options.coarse_segments:
         coarse = replace(problem, options=problem.options.with_overrides(
             mccormick_segments=problem.options.coarse_segments))
-        # A cost solve must not settle for an alternated (far from optimal) polish here.
-        result = _solve_once(coarse, deadline, solver, alternate=not problem.with_cost)
+        # A cost solve must not settle for a linearised (far from optimal) polish here.
+        result = _solve_once(coarse, deadline, solver, linearise=not problem.with_cost)
         if result.status == "infeasible" or result.polished:
             return result
         if time.perf_counter() >= deadline:
             return result if result.status == "feasible" else replace(result, status="time_limit")
-    return _solve_once(problem, deadline, solver, alternate=True)
+    return _solve_once(problem, deadline, solver, linearise=True)
 
 
 def _solve_once(problem: CtoProblem, deadline: float, solver: str,
-                alternate: bool) -> CtoResult:
+                linearise: bool) -> CtoResult:
     start = time.perf_counter()
     m = build_model(problem)
     build_time = time.perf_counter() - start
@@ -88,7 +88,7 @@ def _solve_once(problem: CtoProblem, deadline: float, solver: str,
         return CtoResult(status, None, solve_time=solve_time, **base)  # type: ignore[arg-type]
     envelope = residuals(problem, decode(m, problem))[1]
     polished = problem.options.exact_polish and _polish(m, problem, session, deadline,
-                                                       alternate)
+                                                       linearise)
     sol = decode(m, problem)
     force_res, torque_res = residuals(problem, sol)
     objective = _cost_value(m, problem) if problem.with_cost else 0.0
@@ -137,27 +137,28 @@ def _unfix(saved: Pinned, integral: bool) -> None:
 
 
 def _polish(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
-            deadline: float, alternate: bool = True) -> bool:
+            deadline: float, linearise: bool = True) -> bool:
     """Replace the envelope by the exact product w = s * g, keeping the contact schedule.
 
     With the binaries fixed the only non-convexity left is s * g. First the contact
     points, then the normal forces of the envelope solution are kept (one LP, or QP with
-    the cost); if neither has an exact solution, alternating LPs fix
-    the contact points s (torque then linear in the forces), then the normal forces
-    (linear in s), each minimising the violation |w - s g|; once it is zero the
-    solution is exact. With the cost, a last QP optimises J with s fixed."""
+    the cost); if neither has an exact solution, sequential linear programming: the
+    product linearised at the current point within a trust radius of s that halves each
+    round, each LP minimising the linearisation's violation and followed by the exact
+    LP with the new contact points fixed; once that is feasible the solution is exact.
+    With the cost, a last QP optimises J with s fixed."""
     binaries = _binaries(m)
     pinned = _fix(binaries, integral=True)
     m.env.deactivate()  # the exact product replaces the envelope: s may leave its piece
     try:
-        return _polish_fixed(m, P, session, deadline, alternate)
+        return _polish_fixed(m, P, session, deadline, linearise)
     finally:
         m.env.activate()
         _unfix(pinned, integral=True)
 
 
 def _polish_fixed(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
-                  deadline: float, alternate: bool) -> bool:
+                  deadline: float, linearise: bool) -> bool:
     """The polish with the contact schedule fixed (see ``_polish``)."""
     if P.with_cost:
         _set_quadratic_objective(m, P)
@@ -165,24 +166,24 @@ def _polish_fixed(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  
                  for name in ("s", "fn"))
     if P.with_cost:
         _restore_linear_objective(m)
-    if direct or not alternate:  # direct: the envelope's contact points admit exact torques
+    if direct or not linearise:  # direct: the envelope's contact points admit exact torques
         return direct
     m.objective.deactivate()
     m.slack_up = pyo.Var(m.C, m.S, domain=pyo.NonNegativeReals)
     m.slack_down = pyo.Var(m.C, m.S, domain=pyo.NonNegativeReals)
     m.slack_objective = pyo.Objective(expr=sum(m.slack_up[i] + m.slack_down[i]
                                                for i in m.slack_up))
-    ok = False
+    ok, radius = False, 0.5
     for _ in range(P.options.polish_rounds):
-        for fixed_name in ("s", "fn"):
-            violation = _exact_solve(m, P, session, deadline, fixed_name, slack=True)
-            log.debug("polish with %s fixed: violation %s", fixed_name, violation)
-            if violation is None or violation < 1e-9:
-                ok = violation is not None
-                break
-        else:
-            continue
-        break
+        violation = _linearised_solve(m, P, session, deadline, radius)
+        log.debug("polish, product linearised within %.3g of s: violation %s", radius,
+                  violation)
+        if violation is None:
+            break
+        if _exact_solve(m, P, session, deadline, "s", slack=False) is not None:
+            ok = True
+            break
+        radius *= 0.5
     for name in ("slack_objective", "slack_up", "slack_down"):
         m.del_component(name)
     m.objective.activate()
@@ -221,6 +222,38 @@ def _exact_solve(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  #
         return None
     if not slack:
         return 0.0
+    return float(sum(pyo.value(m.slack_up[i]) + pyo.value(m.slack_down[i])
+                     for i in m.slack_up))
+
+
+def _linearised_solve(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+                      deadline: float, radius: float) -> float | None:
+    """One sequential-linear-programming step on w = s g: the product linearised at the
+    loaded point (s0, g0), w = s0 g + g0 s - s0 g0 + slack, with s kept within
+    ``radius`` of s0 (the error left is (s - s0)(g - g0), which the shrinking radius
+    drives to zero; alternating LPs in s and g, tried before, stall at partial optima). Returns the
+    slack left, or None without a solution (the model keeps its previous values)."""
+    lengths = [float(P.facet_length[f]) for f in m.F]
+    saved: Pinned = []
+    m.exact = pyo.ConstraintList()
+    for c in m.C:
+        for t in m.S:
+            s0 = float(pyo.value(m.s[c, t]))
+            g = sum(L * m.fn[c, f, t] for L, f in zip(lengths, m.F, strict=True))
+            g0 = float(pyo.value(g))
+            var = m.s[c, t]
+            saved.append((var, var.lb, var.ub))
+            var.setlb(max(var.lb, s0 - radius))
+            var.setub(min(var.ub, s0 + radius))
+            gap = sum(m.wk[c, t, k] for k in m.K) - (s0 * g + g0 * var - s0 * g0)
+            m.exact.add(gap == m.slack_up[c, t] - m.slack_down[c, t])
+    try:
+        outcome = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
+    finally:
+        _unfix(saved, integral=False)
+        m.del_component(m.exact)
+    if not outcome.has_solution:
+        return None
     return float(sum(pyo.value(m.slack_up[i]) + pyo.value(m.slack_down[i])
                      for i in m.slack_up))
 
