@@ -117,6 +117,35 @@ def plan(scenario: Scenario, options: PlannerOptions | None = None,
     return plan_from_trajectory(scenario, search.trajectory, status, message, stats, path)
 
 
+def plan_contacts(scenario: Scenario, legs: list[np.ndarray],
+                  options: PlannerOptions | None = None, final_cost: bool = True) -> Plan:
+    """Contacts for a given object motion: the contact level alone, for a user who knows
+    how the object should move. ``legs`` are consecutive pieces of the trajectory (K x 3
+    poses each, world frame, metres and radians, the start pose excluded), each checked
+    as the search checks one sampled motion (incremental windows and chunks); the last
+    one gets the final cost unless ``final_cost`` is False. The plan is solved, or
+    infeasible at the first leg that fails, or timeout."""
+    options = options or scenario.planner
+    start = time.perf_counter()
+    roadmap = build_roadmap(scenario)  # unused by the contact level; _Search carries it
+    search = _Search(scenario, options, roadmap, value_iteration(roadmap),
+                     np.random.default_rng(options.seed), start + options.time_limit, None,
+                     free=free_space(scenario.environment))
+    search.trajectory.extend(np.array([scenario.start.as_tuple()]))
+    status, message = "solved", ""
+    try:
+        for k, leg in enumerate(legs):
+            length = len(search.trajectory)
+            search.trajectory.extend(np.asarray(leg, dtype=float).reshape(-1, 3))
+            if not _check_contacts(search, length, goal=final_cost and k == len(legs) - 1):
+                status, message = "infeasible", f"leg {k} (steps {length}..) has no contacts"
+                break
+    except _OutOfTime:
+        status, message = "timeout", f"time limit of {options.time_limit:g} s reached"
+    stats = _search_stats(search, time.perf_counter() - start)
+    return plan_from_trajectory(scenario, search.trajectory, status, message, stats, ())
+
+
 def _run(search: _Search) -> tuple[str, str, tuple[int, ...]]:
     """The forward pass; returns (status, message, region path)."""
     stack = [_Frame(search.roadmap.start_region, 1)]

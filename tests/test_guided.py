@@ -1,0 +1,67 @@
+"""The contact level on a given object motion (``plan_contacts``): the paper's strategy
+for the sagittal unpeg (Sec. V, Fig. 8a), which the search does not find in time."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from vimiqp.geometry.collision import free_space
+from vimiqp.motion import first_collision, knots, pivot_motion
+from vimiqp.planner import plan_contacts
+from vimiqp.scenario import load_scenario
+from vimiqp.verify import verify_plan
+
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+RIM = np.array([-0.1101, 0.0])  # the hole's left rim corner
+
+
+def _unpeg_legs(stand: tuple[float, float, float] = (-0.19, 0.3, 0.0),
+                pivot: np.ndarray = RIM) -> list[np.ndarray]:
+    """Lift out of the hole, set down on the left floor with a corner on the rim, pivot
+    about the rim by -90 degrees in three turns so the bar lies across the hole, slide.
+    Each leg first rests ``dwell_steps`` so the fingers can regrasp."""
+    scenario = load_scenario(SCENARIOS / "unpeg.yaml")
+    o, free = scenario.planner, free_space(scenario.environment)
+    legs, pose = [], scenario.start.as_tuple()
+    ends = [(0.0, 0.3, 0.0), stand, -30, -60, -90, scenario.goal.as_tuple()]
+    for end in ends:
+        if isinstance(end, tuple):
+            moves = knots([pose, end], o)
+        else:
+            turn = pivot_motion(free, scenario.object, pose, pivot, math.radians(end), o)
+            assert turn is not None
+            moves = turn.poses
+        if len(moves) == 0:  # already there
+            continue
+        assert first_collision(free, scenario.object, pose, moves) is None
+        legs.append(np.vstack([[pose] * o.dwell_steps, moves]))
+        pose = tuple(float(v) for v in moves[-1])
+    return legs
+
+
+def test_paper_unpeg_strategy_is_feasible_and_verifies() -> None:
+    scenario = load_scenario(SCENARIOS / "unpeg.yaml")
+    options = scenario.planner.with_overrides(time_limit=120.0)
+    plan = plan_contacts(scenario, _unpeg_legs(), options, final_cost=False)
+    assert plan.status == "solved", plan.message
+    assert np.allclose(plan.steps[-1].pose, scenario.goal.as_tuple())
+    assert verify_plan(plan, scenario).passed
+    # It pivots on the rim: some step has an environment force at the rim corner.
+    at_rim = [f for s in plan.steps for f in s.environment_forces
+              if np.hypot(*(np.asarray(f.point) - RIM)) < 5e-3]
+    assert at_rim
+
+
+def test_bar_cannot_be_laid_flat_onto_a_finger() -> None:
+    """The same turns about the bar's own corner on the right floor end with the bar flat
+    on the floor: the finger that holds it back from below would be crushed, and with
+    mu = 0.1 nothing else can (a push on the far end slides the corner). Infeasible at
+    the last turn, which is why the paper's strategy lays it across the hole."""
+    scenario = load_scenario(SCENARIOS / "unpeg.yaml")
+    legs = _unpeg_legs(stand=(0.22, 0.3, 0.0), pivot=np.array([0.30, 0.0]))
+    plan = plan_contacts(scenario, legs[:5], scenario.planner, final_cost=False)
+    assert plan.status == "infeasible"
+    assert plan.message.startswith("leg 4 ")
