@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from vimiqp.geometry.collision import free_space
-from vimiqp.motion import first_collision, knots, pivot_motion
+from vimiqp.motion import first_collision, knots, pivot_motion, vertex_supports
 from vimiqp.planner import plan_contacts
 from vimiqp.scenario import load_scenario
 from vimiqp.verify import verify_plan
@@ -65,3 +65,21 @@ def test_bar_cannot_be_laid_flat_onto_a_finger() -> None:
     plan = plan_contacts(scenario, legs[:5], scenario.planner, final_cost=False)
     assert plan.status == "infeasible"
     assert plan.message.startswith("leg 4 ")
+
+
+def test_supports_prefer_a_pose_where_the_bar_can_stand() -> None:
+    """Above the hole, at 0 degrees, the bar can be set with a corner on either rim. Those
+    over the hole would tip in; standing on the floor with its right corner on the left
+    rim (x = -0.19) or its left corner on the right rim (x = 0.19) it rests, so those come
+    first, nearest first among equals."""
+    scenario = load_scenario(SCENARIOS / "unpeg.yaml")
+    free = free_space(scenario.environment)
+    region = free.buffer(0)  # anywhere free
+    supports = vertex_supports(free, scenario.object, (0.0, 0.3, 0.0), region, gravity=True)
+    first_two = sorted(round(pose[0], 4) for pose, _ in supports[:2])
+    assert first_two == [-0.1901, 0.1901]
+    pose, corner = next((p, c) for p, c in supports if abs(p[0] + 0.1901) < 1e-9)
+    assert np.allclose(corner, RIM) and abs(pose[1] - 0.3) < 1e-9
+    # Without gravity (traversal plane) only distance counts: a rim pose over the hole first.
+    flat = vertex_supports(free, scenario.object, (0.0, 0.3, 0.0), region, gravity=False)
+    assert abs(flat[0][0][0]) < 0.05

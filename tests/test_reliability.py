@@ -31,9 +31,9 @@ from vimiqp.verify import verify_plan
 
 ROOT = Path(__file__).resolve().parent.parent
 VIMIQP = Path(sys.executable).with_name("vimiqp")
-# The sagittal unpeg does not solve (infeasible after ~200 s, docs/performance.md): it is
-# still planning when interrupted, and a 3 s limit always ends it as a timeout. If it ever
-# solves quickly, pick another scenario that does not.
+# The sagittal unpeg is the slowest task (about 26 s on the 2-core machine, docs/
+# performance.md): it is still planning when interrupted after 4 s, and a 3 s limit always
+# ends it as a timeout. If it ever solves that quickly, pick another scenario.
 HARD = ROOT / "scenarios" / "unpeg.yaml"
 
 
@@ -86,7 +86,7 @@ def test_ctrl_c_during_batch_stops_workers_and_writes_no_summary(tmp_path: Path)
 
 
 def test_time_limit_is_honoured(tmp_path: Path) -> None:
-    """The sagittal unpeg needs far more than 3 s: the plan is a timeout saying what it explored,
+    """The sagittal unpeg needs much more than 3 s: the plan is a timeout saying what it explored,
     back within 6 s (the slack is the last contact solve and model building)."""
     started = time.perf_counter()
     result = CliRunner().invoke(cli, ["plan", str(HARD), "--time-limit", "3", "--no-render",

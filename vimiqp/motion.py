@@ -23,6 +23,7 @@ from shapely.geometry.base import BaseGeometry
 from shapely.ops import nearest_points
 
 from vimiqp.geometry.collision import object_polygon, penetration_depth
+from vimiqp.geometry.polygons import to_world
 from vimiqp.options import PlannerOptions
 from vimiqp.scenario import ObjectShape
 
@@ -176,3 +177,46 @@ def pivot_motion(free: BaseGeometry, shape: ObjectShape, current: Pose3, pivot: 
         return None
     end = tuple(float(v) for v in knots_[-1])
     return Motion(knots_, end, end, "pivot")  # type: ignore[arg-type]
+
+
+def vertex_supports(free: BaseGeometry, shape: ObjectShape, current: Pose3,
+                    within: BaseGeometry, gravity: bool) -> list[tuple[Pose3, np.ndarray]]:
+    """Poses at the current orientation where an object vertex rests on a corner of the
+    environment, with that corner: the pivots of the paper's unpeg tasks ("pivoting it
+    with respect to one of the vertices of the hole", Sec. V). Only collision-free poses
+    whose position lies in ``within`` (the current region) are kept. Nearest first; under
+    ``gravity`` (sagittal plane), poses where the object can rest on its own come first,
+    since there the fingers are free to regrasp before the turn."""
+    theta = current[2]
+    offsets = to_world(np.asarray(shape.vertices, dtype=float), (0.0, 0.0, theta))
+    supports = []
+    for corner in _environment_corners(free):
+        for offset in offsets:
+            x, y = corner - offset
+            if not within.covers(Point(x, y)):
+                continue
+            pose = (float(x), float(y), theta)
+            if penetration_depth(free, object_polygon(shape, pose)) <= MOTION_TOLERANCE:
+                unstable = gravity and not _rests(free, shape, pose)
+                supports.append((unstable, math.hypot(x - current[0], y - current[1]),
+                                 pose, corner))
+    supports.sort(key=lambda item: item[:2])
+    return [(pose, corner) for _, _, pose, corner in supports]
+
+
+def _rests(free: BaseGeometry, shape: ObjectShape, pose: Pose3) -> bool:
+    """Whether the centre of mass lies above the span of the touching vertices (gravity
+    along -y), so the object could stand there without fingers."""
+    touching = contact_vertices(free, shape, pose, 2 * MOTION_TOLERANCE)
+    if len(touching) < 2:
+        return False
+    xs = [float(p[0]) for p in touching]
+    com_x = float(to_world(np.asarray([shape.com], dtype=float), pose)[0][0])
+    return min(xs) <= com_x <= max(xs)
+
+
+def _environment_corners(free: BaseGeometry) -> list[np.ndarray]:
+    """The vertices of the free space's boundary (walls and obstacles), world frame."""
+    rings = [g.exterior for g in getattr(free, "geoms", [free])]
+    rings += [r for g in getattr(free, "geoms", [free]) for r in g.interiors]
+    return [np.asarray(p, dtype=float) for ring in rings for p in np.asarray(ring.coords)[:-1]]

@@ -28,6 +28,7 @@ from vimiqp.motion import (
     pivot_motion,
     sample_target,
     sample_via,
+    vertex_supports,
 )
 from vimiqp.options import PlannerOptions
 from vimiqp.planfile import Plan
@@ -218,12 +219,15 @@ def _try_edge(search: _Search, i: int, j: int, goal: bool) -> bool:
     for attempt in range(search.options.max_samples):
         search.remaining()
         search.samples_tried += 1
-        sample = attempt // 2 if attempt < 2 else attempt  # tries 0 and 1: the straight line
-        if 2 <= attempt < 4 and search.options.pivot_samples:
+        kind = _proposal(search, attempt, regions[j], current, goal)  # type: ignore[arg-type]
+        if kind == "pivot":
             motion = _pivot(search, regions[j], current, goal)  # type: ignore[arg-type]
+        elif kind.startswith("support"):
+            motion = _support_pivot(search, regions[i], regions[j], current,  # type: ignore[arg-type]
+                                    goal, rank=int(kind[-1]))
         else:
             motion = _sample(search, regions[i].polygon, overlap, current, regions[j].theta,
-                             sample, goal)
+                             0 if kind == "straight" else attempt, goal)
         if motion is None:
             search.failures["collision"] += 1
             continue
@@ -237,24 +241,78 @@ def _try_edge(search: _Search, i: int, j: int, goal: bool) -> bool:
     return False
 
 
+# Tries in pairs (the odd one dwells first). An edge that turns an object touching nothing
+# first sets it on a support and pivots there: turning it in the air needs a grasp that
+# carries its whole weight by friction.
+_TRIES = ("straight", "pivot")
+_AIRBORNE_TRIES = ("support0", "support1", "straight", "pivot")
+
+
+def _proposal(search: _Search, attempt: int, region: Region, current: Pose3,
+              goal: bool) -> str:
+    """The kind of motion of try ``attempt``: straight, pivot, support0/1 or random."""
+    if not search.options.pivot_samples:
+        return "straight" if attempt < 2 else "random"
+    theta = search.scenario.goal.theta if goal else region.theta
+    turning = abs(theta - current[2]) > 1e-9 and search.scenario.plane == "sagittal"
+    airborne = turning and not contact_vertices(search.free, search.scenario.object, current,
+                                                search.options.contact_tolerance)
+    order = _AIRBORNE_TRIES if airborne else _TRIES
+    return order[attempt // 2] if attempt // 2 < len(order) else "random"
+
+
 def _pivot(search: _Search, region: Region, current: Pose3, goal: bool) -> Motion | None:
     """Turn about a corner that touches the environment into the next region's slice
     (or to the goal's orientation, then straight to the goal)."""
     scenario, o = search.scenario, search.options
-    theta = scenario.goal.theta if goal else region.theta
     for vertex in contact_vertices(search.free, scenario.object, current, o.contact_tolerance):
-        motion = pivot_motion(search.free, scenario.object, current, vertex, theta, o)
-        if motion is None:
-            continue
-        end = motion.target
-        if goal:
-            rest = build_motion(search.free, scenario.object, end, end,
-                                scenario.goal.as_tuple(), "straight", o)
-            if rest is not None:
-                return Motion(np.vstack([motion.poses, rest.poses]), end, rest.target, "pivot")
-        elif region.polygon.buffer(1e-6).covers(Point(end[0], end[1])):
+        motion = _turn_about(search, region, current, vertex, goal)
+        if motion is not None:
             return motion
     return None
+
+
+def _support_pivot(search: _Search, here: Region, region: Region, current: Pose3,
+                   goal: bool, rank: int) -> Motion | None:
+    """Move (straight, within the current region) to the ``rank``-th nearest pose where an
+    object vertex rests on an environment corner, then turn about that corner as
+    ``_pivot`` does. Nearest first; None when there are fewer workable supports."""
+    scenario, o = search.scenario, search.options
+    found = 0
+    within = here.polygon.buffer(1e-6)
+    gravity = scenario.plane == "sagittal"
+    for support, corner in vertex_supports(search.free, scenario.object, current, within,
+                                           gravity):
+        approach = build_motion(search.free, scenario.object, current, current, support,
+                                "straight", o)
+        if approach is None and max(abs(np.subtract(support, current))) > 1e-9:
+            continue
+        turn = _turn_about(search, region, support, corner, goal)
+        if turn is None:
+            continue
+        if found == rank:
+            poses = turn.poses if approach is None else np.vstack([approach.poses, turn.poses])
+            return Motion(poses, support, turn.target, "pivot")
+        found += 1
+    return None
+
+
+def _turn_about(search: _Search, region: Region, start: Pose3, pivot: np.ndarray,
+                goal: bool) -> Motion | None:
+    """The pivot from ``start`` about ``pivot`` into region (or on to the goal)."""
+    scenario, o = search.scenario, search.options
+    theta = scenario.goal.theta if goal else region.theta
+    motion = pivot_motion(search.free, scenario.object, start, pivot, theta, o)
+    if motion is None:
+        return None
+    end = motion.target
+    if goal:
+        rest = build_motion(search.free, scenario.object, end, end,
+                            scenario.goal.as_tuple(), "straight", o)
+        if rest is None:
+            return None
+        return Motion(np.vstack([motion.poses, rest.poses]), end, rest.target, "pivot")
+    return motion if region.polygon.buffer(1e-6).covers(Point(end[0], end[1])) else None
 
 
 def _sample(search: _Search, region, overlap, current, theta: float, attempt: int,
