@@ -16,24 +16,13 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from shapely.geometry import Point
 
 from vimiqp.contact import CtoResult, build_problem, solve_cto
 from vimiqp.geometry.collision import free_space
-from vimiqp.motion import (
-    Motion,
-    Pose3,
-    build_motion,
-    contact_vertices,
-    pivot_motion,
-    sample_target,
-    sample_via,
-    vertex_supports,
-)
 from vimiqp.options import PlannerOptions
 from vimiqp.planfile import Plan
+from vimiqp.proposals import Edge, propose
 from vimiqp.roadmap import (
-    Region,
     Roadmap,
     RoadmapValues,
     build_roadmap,
@@ -213,21 +202,16 @@ def _try_edge(search: _Search, i: int, j: int, goal: bool) -> bool:
     """Sample motions from the current pose into region j (or to the goal) until one
     passes the contact optimisation; append it to the trajectory."""
     regions = search.roadmap.regions
-    overlap = regions[i].polygon.intersection(regions[j].polygon)
-    current = tuple(float(v) for v in search.trajectory.poses[-1])
+    edge = Edge(search.scenario, search.options, search.free, regions[i], regions[j], goal)
+    x, y, theta = (float(v) for v in search.trajectory.poses[-1])
+    current = (x, y, theta)
     length = len(search.trajectory)
     for attempt in range(search.options.max_samples):
         search.remaining()
         search.samples_tried += 1
-        kind = _proposal(search, attempt, regions[j], current, goal)  # type: ignore[arg-type]
-        if kind == "pivot":
-            motion = _pivot(search, regions[j], current, goal)  # type: ignore[arg-type]
-        elif kind.startswith("support"):
-            motion = _support_pivot(search, regions[i], regions[j], current,  # type: ignore[arg-type]
-                                    goal, rank=int(kind[-1]))
-        else:
-            motion = _sample(search, regions[i].polygon, overlap, current, regions[j].theta,
-                             0 if kind == "straight" else attempt, goal)
+        t0 = time.perf_counter()
+        motion = propose(edge, attempt, current, search.rng)
+        search.motion_time += time.perf_counter() - t0
         if motion is None:
             search.failures["collision"] += 1
             continue
@@ -239,93 +223,6 @@ def _try_edge(search: _Search, i: int, j: int, goal: bool) -> bool:
             return True
         search.trajectory.truncate(length)
     return False
-
-
-# Tries in pairs (the odd one dwells first). An edge that turns an object touching nothing
-# first sets it on a support and pivots there: turning it in the air needs a grasp that
-# carries its whole weight by friction.
-_TRIES = ("straight", "pivot")
-_AIRBORNE_TRIES = ("support0", "support1", "straight", "pivot")
-
-
-def _proposal(search: _Search, attempt: int, region: Region, current: Pose3,
-              goal: bool) -> str:
-    """The kind of motion of try ``attempt``: straight, pivot, support0/1 or random."""
-    if not search.options.pivot_samples:
-        return "straight" if attempt < 2 else "random"
-    theta = search.scenario.goal.theta if goal else region.theta
-    turning = abs(theta - current[2]) > 1e-9 and search.scenario.plane == "sagittal"
-    airborne = turning and not contact_vertices(search.free, search.scenario.object, current,
-                                                search.options.contact_tolerance)
-    order = _AIRBORNE_TRIES if airborne else _TRIES
-    return order[attempt // 2] if attempt // 2 < len(order) else "random"
-
-
-def _pivot(search: _Search, region: Region, current: Pose3, goal: bool) -> Motion | None:
-    """Turn about a corner that touches the environment into the next region's slice
-    (or to the goal's orientation, then straight to the goal)."""
-    scenario, o = search.scenario, search.options
-    for vertex in contact_vertices(search.free, scenario.object, current, o.contact_tolerance):
-        motion = _turn_about(search, region, current, vertex, goal)
-        if motion is not None:
-            return motion
-    return None
-
-
-def _support_pivot(search: _Search, here: Region, region: Region, current: Pose3,
-                   goal: bool, rank: int) -> Motion | None:
-    """Move (straight, within the current region) to the ``rank``-th nearest pose where an
-    object vertex rests on an environment corner, then turn about that corner as
-    ``_pivot`` does. Nearest first; None when there are fewer workable supports."""
-    scenario, o = search.scenario, search.options
-    found = 0
-    within = here.polygon.buffer(1e-6)
-    gravity = scenario.plane == "sagittal"
-    for support, corner in vertex_supports(search.free, scenario.object, current, within,
-                                           gravity):
-        approach = build_motion(search.free, scenario.object, current, current, support,
-                                "straight", o)
-        if approach is None and max(abs(np.subtract(support, current))) > 1e-9:
-            continue
-        turn = _turn_about(search, region, support, corner, goal)
-        if turn is None:
-            continue
-        if found == rank:
-            poses = turn.poses if approach is None else np.vstack([approach.poses, turn.poses])
-            return Motion(poses, support, turn.target, "pivot")
-        found += 1
-    return None
-
-
-def _turn_about(search: _Search, region: Region, start: Pose3, pivot: np.ndarray,
-                goal: bool) -> Motion | None:
-    """The pivot from ``start`` about ``pivot`` into region (or on to the goal)."""
-    scenario, o = search.scenario, search.options
-    theta = scenario.goal.theta if goal else region.theta
-    motion = pivot_motion(search.free, scenario.object, start, pivot, theta, o)
-    if motion is None:
-        return None
-    end = motion.target
-    if goal:
-        rest = build_motion(search.free, scenario.object, end, end,
-                            scenario.goal.as_tuple(), "straight", o)
-        if rest is None:
-            return None
-        return Motion(np.vstack([motion.poses, rest.poses]), end, rest.target, "pivot")
-    return motion if region.polygon.buffer(1e-6).covers(Point(end[0], end[1])) else None
-
-
-def _sample(search: _Search, region, overlap, current, theta: float, attempt: int,
-            goal: bool) -> Motion | None:
-    t0 = time.perf_counter()
-    scenario = search.scenario
-    target = scenario.goal.as_tuple() if goal else \
-        sample_target(overlap, current, theta, attempt, search.rng)
-    via, kind = sample_via(region, current, target, attempt, search.rng, search.options)
-    motion = build_motion(search.free, scenario.object, current, via, target, kind,
-                          search.options)
-    search.motion_time += time.perf_counter() - t0
-    return motion
 
 
 def _check_contacts(search: _Search, length: int, goal: bool) -> bool:

@@ -1,0 +1,136 @@
+"""Which object motion each try of a roadmap edge proposes (paper Sec. IV-B, extended).
+
+Tries come in pairs; the planner rests the object before the odd one so the fingers can
+regrasp. By default an edge tries the straight line (tries 0-1), a pivot about a vertex
+that touches the environment (2-3), then random motions through a sampled intermediate
+pose. An edge that turns an object touching nothing (sagittal plane) first tries
+supported pivots (0-3): turning it in the air needs a grasp that carries its whole weight
+by friction, while the paper's unpeg tasks pivot "with respect to one of the vertices of
+the hole". Every proposal is collision-checked; the contact optimisation decides whether
+it can be executed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from shapely.geometry import Point
+from shapely.geometry.base import BaseGeometry
+
+from vimiqp.motion import (
+    Motion,
+    Pose3,
+    build_motion,
+    contact_vertices,
+    pivot_motion,
+    sample_target,
+    sample_via,
+    vertex_supports,
+)
+from vimiqp.options import PlannerOptions
+from vimiqp.roadmap import Region
+from vimiqp.scenario import Scenario
+
+_TRIES = ("straight", "pivot")
+_AIRBORNE_TRIES = ("support0", "support1", "straight", "pivot")
+
+
+@dataclass(frozen=True)
+class Edge:
+    """One edge of the forward pass: from region ``here`` into ``there`` (for the final
+    motion to the goal pose, both are the goal region and ``goal`` is set)."""
+
+    scenario: Scenario
+    options: PlannerOptions
+    free: BaseGeometry
+    here: Region
+    there: Region
+    goal: bool
+
+
+def propose(edge: Edge, attempt: int, current: Pose3, rng: np.random.Generator
+            ) -> Motion | None:
+    """The motion of try ``attempt`` from ``current``, or None if it would collide."""
+    kind = try_kind(edge, attempt, current)
+    if kind == "pivot":
+        return _pivot(edge, current)
+    if kind.startswith("support"):
+        return _support_pivot(edge, current, rank=int(kind[-1]))
+    return _sample(edge, current, 0 if kind == "straight" else attempt, rng)
+
+
+def try_kind(edge: Edge, attempt: int, current: Pose3) -> str:
+    """straight, pivot, support0 / support1 (first / second support) or random."""
+    if not edge.options.pivot_samples:
+        return "straight" if attempt < 2 else "random"
+    turning = abs(_theta(edge) - current[2]) > 1e-9 and edge.scenario.plane == "sagittal"
+    airborne = turning and not contact_vertices(edge.free, edge.scenario.object, current,
+                                                edge.options.contact_tolerance)
+    order = _AIRBORNE_TRIES if airborne else _TRIES
+    return order[attempt // 2] if attempt // 2 < len(order) else "random"
+
+
+def _theta(edge: Edge) -> float:
+    return edge.scenario.goal.theta if edge.goal else edge.there.theta
+
+
+def _pivot(edge: Edge, current: Pose3) -> Motion | None:
+    """Turn about a vertex that touches the environment into the next region's slice
+    (or to the goal's orientation, then straight to the goal)."""
+    shape, o = edge.scenario.object, edge.options
+    for vertex in contact_vertices(edge.free, shape, current, o.contact_tolerance):
+        motion = _turn_about(edge, current, vertex)
+        if motion is not None:
+            return motion
+    return None
+
+
+def _support_pivot(edge: Edge, current: Pose3, rank: int) -> Motion | None:
+    """Move straight, within the current region, to the ``rank``-th workable pose where an
+    object vertex rests on an environment corner (``vertex_supports`` order), then turn
+    about that corner as ``_pivot`` does; None when there are fewer."""
+    shape, o = edge.scenario.object, edge.options
+    found = 0
+    supports = vertex_supports(edge.free, shape, current, edge.here.polygon.buffer(1e-6),
+                               gravity=edge.scenario.plane == "sagittal")
+    for support, corner in supports:
+        approach = build_motion(edge.free, shape, current, current, support, "straight", o)
+        if approach is None and max(abs(np.subtract(support, current))) > 1e-9:
+            continue  # blocked (an empty approach means the object is already there)
+        turn = _turn_about(edge, support, corner)
+        if turn is None:
+            continue
+        if found == rank:
+            poses = turn.poses if approach is None else np.vstack([approach.poses, turn.poses])
+            return Motion(poses, support, turn.target, "pivot")
+        found += 1
+    return None
+
+
+def _turn_about(edge: Edge, start: Pose3, pivot: np.ndarray) -> Motion | None:
+    """The pivot from ``start`` about ``pivot`` into the next region (or on to the goal)."""
+    scenario, o = edge.scenario, edge.options
+    motion = pivot_motion(edge.free, scenario.object, start, pivot, _theta(edge), o)
+    if motion is None:
+        return None
+    end = motion.target
+    if edge.goal:
+        rest = build_motion(edge.free, scenario.object, end, end, scenario.goal.as_tuple(),
+                            "straight", o)
+        if rest is None:
+            return None
+        return Motion(np.vstack([motion.poses, rest.poses]), end, rest.target, "pivot")
+    return motion if edge.there.polygon.buffer(1e-6).covers(Point(end[0], end[1])) else None
+
+
+def _sample(edge: Edge, current: Pose3, attempt: int, rng: np.random.Generator
+            ) -> Motion | None:
+    """Sec. IV-B: a target in the regions' overlap (or the goal), an intermediate pose in
+    the current region; try 0 is the straight line."""
+    scenario, o = edge.scenario, edge.options
+    overlap = edge.here.polygon.intersection(edge.there.polygon)
+    target = scenario.goal.as_tuple() if edge.goal else \
+        sample_target(overlap, current, edge.there.theta, attempt, rng)
+    via, kind = sample_via(edge.here.polygon, current, target, attempt, rng, o)
+    return build_motion(edge.free, scenario.object, current, via, target, kind, o)
