@@ -289,40 +289,70 @@ def _outer_approximation(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSes
                          deadline: float) -> tuple[SolveOutcome, float | None]:
     """Convex MIQP by outer approximation; returns the best outcome and the lower bound.
 
-    The best (upper-bound) solution is left loaded in the model."""
+    A feasibility MILP first gives a schedule whose QP is the first upper bound and whose
+    point seeds the cuts, so the first master is already tight (and an infeasible call is
+    proved at the price of a feasibility solve). The best (upper-bound) solution is left
+    loaded in the model."""
     scale = np.array([1.0 if m.q_weight[i] == P.options.weight_force else 10.0 for i in m.Q])
     for sign in (-1.0, 1.0):
         _add_cuts(m, sign * scale)
-    best_value, best_values, bound = np.inf, None, None
-    last: SolveOutcome | None = None
     binaries = _binaries(m)
+    first = _feasible_schedule(m, session, deadline)
+    if not first.has_solution:
+        return first, None
+    best_value, best_values = _upper_bound(m, P, session, deadline, binaries)
+    bound = None
     for _ in range(P.options.oa_iterations):
+        if time.perf_counter() >= deadline:
+            break
         master = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-5)
         if not master.has_solution:
-            last = master if last is None else last
             break
         if master.status == "optimal" and master.bound is not None:
             bound = master.bound if bound is None else max(bound, master.bound)
         _add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
-        pinned = _fix(binaries, integral=True)
-        _set_quadratic_objective(m, P)
-        upper = _solve_qp(m, session, deadline)
-        if upper.has_solution:
-            value = _cost_value(m, P)
-            _add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
-            if value < best_value:
-                best_value = value
-                best_values = _snapshot(m)
-        _restore_linear_objective(m)
-        _unfix(pinned, integral=True)
-        last = upper
+        value, values = _upper_bound(m, P, session, deadline, binaries)
+        if value < best_value:
+            best_value, best_values = value, values
         gap = _relative_gap(best_value, bound) if np.isfinite(best_value) else None
-        if gap is not None and gap <= P.options.mip_gap or time.perf_counter() >= deadline:
+        log.debug("outer approximation: master %s in %.2f s, bound %s, best %s, gap %s",
+                  master.status, master.seconds, bound, best_value, gap)
+        if gap is not None and gap <= P.options.mip_gap:
             break
     if best_values is None:
-        return (last or SolveOutcome("time_limit", None, None, 0.0)), None
+        return SolveOutcome("time_limit", None, None, 0.0), None
     _restore(m, best_values)
     return SolveOutcome("feasible", best_value, bound, 0.0), bound
+
+
+def _feasible_schedule(m: pyo.ConcreteModel, session: SolverSession, deadline: float
+                       ) -> SolveOutcome:
+    """Solve the model for feasibility only (the cost switched off)."""
+    m.objective.deactivate()
+    m.feasibility_objective = pyo.Objective(expr=0.0)
+    try:
+        return session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1.0)
+    finally:
+        m.del_component(m.feasibility_objective)
+        m.objective.activate()
+
+
+def _upper_bound(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+                 deadline: float, binaries: list[pyo.Var]
+                 ) -> tuple[float, dict[int, float | None] | None]:
+    """With the loaded schedule fixed, the convex QP: its true J and a snapshot of its
+    solution (inf, None without one); tangent cuts are added at its point."""
+    pinned = _fix(binaries, integral=True)
+    _set_quadratic_objective(m, P)
+    try:
+        upper = _solve_qp(m, session, deadline)
+        if not upper.has_solution:
+            return np.inf, None
+        _add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
+        return _cost_value(m, P), _snapshot(m)
+    finally:
+        _restore_linear_objective(m)
+        _unfix(pinned, integral=True)
 
 
 def _solve_qp(m: pyo.ConcreteModel, session: SolverSession, deadline: float) -> SolveOutcome:
