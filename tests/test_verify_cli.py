@@ -120,3 +120,12 @@ def test_bad_scenario_exits_2(tmp_path: Path) -> None:
     bad.write_text("name: [unclosed\n")
     code, _, err = run(saved(sp.block_carried(), tmp_path), "--scenario", str(bad))
     assert code == 2 and len(err.strip().splitlines()) == 1
+
+
+def test_plan_files_are_readable_by_other_tools(tmp_path: Path) -> None:
+    """Written atomically through a temporary file, but with a normal file's mode (0644),
+    not the temporary file's 0600."""
+    import stat
+
+    path = Path(saved(next(iter(sp.ALL_PLANS.values()))(), tmp_path))
+    assert stat.S_IMODE(path.stat().st_mode) == 0o644

@@ -154,6 +154,7 @@ def write_json_atomic(data: Any, path: str | Path) -> Path:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             json.dump(data, fh, indent=1, allow_nan=False, default=_json_default)
             fh.write("\n")
+        os.chmod(tmp, 0o644)  # mkstemp makes it 0600; other tools (and users) read plans
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
