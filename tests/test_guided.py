@@ -83,3 +83,36 @@ def test_supports_prefer_a_pose_where_the_bar_can_stand() -> None:
     # Without gravity (traversal plane) only distance counts: a rim pose over the hole first.
     flat = vertex_supports(free, scenario.object, (0.0, 0.3, 0.0), region, gravity=False)
     assert abs(flat[0][0][0]) < 0.05
+
+
+def _write_motion(path: Path, legs: list[np.ndarray]) -> Path:
+    text = "x,y,theta  # metres, radians\n" + "\n\n".join(
+        "\n".join(",".join(repr(float(v)) for v in pose) for pose in leg) for leg in legs)
+    path.write_text(text + "\n", encoding="utf-8")
+    return path
+
+
+def test_cli_contacts_writes_a_verified_plan(tmp_path: Path) -> None:
+    from click.testing import CliRunner
+
+    from vimiqp.cli.main import cli
+
+    motion = _write_motion(tmp_path / "unpeg.csv", _unpeg_legs())
+    result = CliRunner().invoke(cli, ["contacts", str(SCENARIOS / "unpeg.yaml"), str(motion),
+                                      "--out", str(tmp_path), "--no-cost", "--no-render", "-q"])
+    assert result.exit_code == 0, result.output
+    assert "unpeg: solved" in result.output and "verify: pass" in result.output
+    assert (tmp_path / "unpeg" / "plan.json").exists()
+
+
+def test_cli_contacts_rejects_a_motion_that_misses_the_goal(tmp_path: Path) -> None:
+    from click.testing import CliRunner
+
+    from vimiqp.cli.main import cli
+
+    motion = _write_motion(tmp_path / "short.csv", _unpeg_legs()[:2])
+    result = CliRunner().invoke(cli, ["contacts", str(SCENARIOS / "unpeg.yaml"), str(motion),
+                                      "--out", str(tmp_path), "-q"])
+    assert result.exit_code == 2
+    assert "must end at the goal pose" in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1

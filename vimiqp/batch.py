@@ -101,6 +101,12 @@ def plan_to_folder(scenario: Scenario, options: PlannerOptions, folder: Path, re
     from vimiqp.planner import plan as run_planner  # pyomo loads only when planning
 
     result = run_planner(scenario, options, np.random.default_rng(options.seed), progress)
+    return finish_plan(result, scenario, folder, render)
+
+
+def finish_plan(result: Plan, scenario: Scenario, folder: Path, render: bool) -> PlanOutcome:
+    """Verify a plan, write ``folder/plan.json`` (atomically) and, if ``render``, draw
+    ``plan.png`` and ``plan.gif``."""
     verification = verify_plan(result, scenario)
     result = dataclasses.replace(result, stats=result.stats | {
         "verification": verification.as_dict()})

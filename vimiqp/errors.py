@@ -30,6 +30,10 @@ class PlanFileError(VimiqpError):
     """A plan file is malformed (not `vimiqp.plan/1`)."""
 
 
+class MotionFileError(VimiqpError):
+    """A motion file for ``vimiqp contacts`` is malformed (``FILE:LINE: what is wrong``)."""
+
+
 class GeometryError(VimiqpError):
     """Geometry that cannot be processed (degenerate polygons, empty free space)."""
 

@@ -14,7 +14,8 @@ def cli() -> None:
 
 
 def _register() -> None:
-    for module_name in ("validate", "roadmap", "plan", "verify", "render", "batch", "bench"):
+    for module_name in ("validate", "roadmap", "plan", "contacts", "verify", "render", "batch",
+                        "bench"):
         try:
             module = __import__(f"vimiqp.cli.{module_name}", fromlist=[module_name])
         except ModuleNotFoundError as exc:

@@ -41,7 +41,7 @@ def plan(file: str, out: str | None, seed: int | None, time_limit: float | None,
     folder = output_dir(out, scenario.name)
     outcome = _plan_with_progress(scenario, options, folder, not no_render, quiet)
     result = outcome.plan
-    click.echo(_summary(result, outcome.path, outcome.verification.passed))
+    click.echo(summary(result, outcome.path, outcome.verification.passed))
     if result.status != "solved":
         fail(f"{scenario.name}: {result.status}: {result.message}", EXIT_NO_PLAN)
 
@@ -60,7 +60,8 @@ def _plan_with_progress(scenario: Any, options: Any, folder: Path, render: bool,
         return plan_to_folder(scenario, options, folder, render, progress)
 
 
-def _summary(result: Plan, path: Path, verified: bool) -> str:
+def summary(result: Plan, path: Path, verified: bool) -> str:
+    """The few lines printed after a plan: status, time, sizes, gap, verify, path."""
     s = result.stats
     final = s.get("final_cto") or {}
     gap = final.get("gap")
