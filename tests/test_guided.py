@@ -116,3 +116,17 @@ def test_cli_contacts_rejects_a_motion_that_misses_the_goal(tmp_path: Path) -> N
     assert result.exit_code == 2
     assert "must end at the goal pose" in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_cli_contacts_names_the_line_of_a_malformed_row(tmp_path: Path) -> None:
+    from click.testing import CliRunner
+
+    from vimiqp.cli.main import cli
+
+    motion = tmp_path / "bad.csv"
+    motion.write_text("x,y,theta\n0.0,-0.2,0.0\n0.0,-0.19\n", encoding="utf-8")
+    result = CliRunner().invoke(cli, ["contacts", str(SCENARIOS / "unpeg.yaml"), str(motion),
+                                      "--out", str(tmp_path), "-q"])
+    assert result.exit_code == 2
+    assert f"{motion}:3: expected x,y,theta" in result.stderr
+    assert not (tmp_path / "unpeg").exists()
