@@ -13,7 +13,7 @@ from __future__ import annotations
 import logging
 import time
 from dataclasses import dataclass, field, replace
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import pyomo.environ as pyo
@@ -162,8 +162,7 @@ def _polish_fixed(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  
     """The polish with the contact schedule fixed (see ``_polish``)."""
     if P.with_cost:
         _set_quadratic_objective(m, P)
-    direct = any(_exact_solve(m, P, session, deadline, name, slack=False) is not None
-                 for name in ("s", "fn"))
+    direct = any(_exact_solve(m, P, session, deadline, name) for name in ("s", "fn"))
     if P.with_cost:
         _restore_linear_objective(m)
     if direct or not linearise:  # direct: the envelope's contact points admit exact torques
@@ -180,7 +179,7 @@ def _polish_fixed(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  
                   violation)
         if violation is None:
             break
-        if _exact_solve(m, P, session, deadline, "s", slack=False) is not None:
+        if _exact_solve(m, P, session, deadline, "s"):
             ok = True
             break
         radius *= 0.5
@@ -189,41 +188,36 @@ def _polish_fixed(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  
     m.objective.activate()
     if ok and P.with_cost:
         _set_quadratic_objective(m, P)
-        _exact_solve(m, P, session, deadline, "s", slack=False)
+        _exact_solve(m, P, session, deadline, "s")
         _restore_linear_objective(m)
     return ok
 
 
 def _exact_solve(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
-                 deadline: float, fixed_name: str, slack: bool) -> float | None:
-    """One LP (QP) with ``fixed_name`` fixed and w = s g (+ slack); the violation left,
-    or None if it had no solution (then the model keeps its previous values)."""
-    fixed = list(getattr(m, fixed_name).values())
-    pinned = _fix(fixed, integral=False)
+                 deadline: float, fixed_name: str) -> bool:
+    """One LP (QP with the cost) with ``fixed_name`` ("s" or "fn") pinned and the exact
+    w = s g, now linear; whether it has a solution (if not, the model keeps its values)."""
+    pinned = _fix(list(getattr(m, fixed_name).values()), integral=False)
     m.exact = pyo.ConstraintList()
     for c in m.C:
         for t in m.S:
-            lengths = [float(P.facet_length[f]) for f in m.F]
             if fixed_name == "s":  # w = s g with s pinned: linear in the forces
-                product = pyo.value(m.s[c, t]) * sum(
-                    L * m.fn[c, f, t] for L, f in zip(lengths, m.F, strict=True))
+                product = pyo.value(m.s[c, t]) * _normal_moment(m, P, c, t)
             else:  # with the normal forces pinned: linear in s
-                product = m.s[c, t] * sum(
-                    L * pyo.value(m.fn[c, f, t]) for L, f in zip(lengths, m.F, strict=True))
-            gap = sum(m.wk[c, t, k] for k in m.K) - product
-            m.exact.add(gap == (m.slack_up[c, t] - m.slack_down[c, t] if slack else 0.0))
+                product = m.s[c, t] * pyo.value(_normal_moment(m, P, c, t))
+            m.exact.add(sum(m.wk[c, t, k] for k in m.K) == product)
     try:
-        outcome = _solve_qp(m, session, deadline) if not slack else \
-            session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
+        outcome = _solve_qp(m, session, deadline)
     finally:
         _unfix(pinned, integral=False)
         m.del_component(m.exact)
-    if not outcome.has_solution:
-        return None
-    if not slack:
-        return 0.0
-    return float(sum(pyo.value(m.slack_up[i]) + pyo.value(m.slack_down[i])
-                     for i in m.slack_up))
+    return outcome.has_solution
+
+
+def _normal_moment(m: pyo.ConcreteModel, P: CtoProblem, c: int, t: int) -> Any:  # noqa: N803
+    """g of w = s g: facet length times normal force, summed over facets (only the
+    touched facet's force is non-zero)."""
+    return sum(float(P.facet_length[f]) * m.fn[c, f, t] for f in m.F)
 
 
 def _linearised_solve(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
@@ -231,15 +225,14 @@ def _linearised_solve(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSessio
     """One sequential-linear-programming step on w = s g: the product linearised at the
     loaded point (s0, g0), w = s0 g + g0 s - s0 g0 + slack, with s kept within
     ``radius`` of s0 (the error left is (s - s0)(g - g0), which the shrinking radius
-    drives to zero; alternating LPs in s and g, tried before, stall at partial optima). Returns the
-    slack left, or None without a solution (the model keeps its previous values)."""
-    lengths = [float(P.facet_length[f]) for f in m.F]
+    drives to zero; alternating LPs in s and g, tried before, stall at partial optima).
+    Returns the slack left, or None without a solution (the model keeps its values)."""
     saved: Pinned = []
     m.exact = pyo.ConstraintList()
     for c in m.C:
         for t in m.S:
             s0 = float(pyo.value(m.s[c, t]))
-            g = sum(L * m.fn[c, f, t] for L, f in zip(lengths, m.F, strict=True))
+            g = _normal_moment(m, P, c, t)
             g0 = float(pyo.value(g))
             var = m.s[c, t]
             saved.append((var, var.lb, var.ub))
