@@ -21,7 +21,7 @@ from vimiqp.contact import CtoResult, build_problem, solve_cto
 from vimiqp.geometry.collision import free_space
 from vimiqp.options import PlannerOptions
 from vimiqp.planfile import Plan
-from vimiqp.proposals import Edge, propose
+from vimiqp.proposals import Edge, EdgeTries
 from vimiqp.roadmap import (
     Roadmap,
     RoadmapValues,
@@ -205,12 +205,13 @@ def _try_edge(search: _Search, i: int, j: int, goal: bool) -> bool:
     edge = Edge(search.scenario, search.options, search.free, regions[i], regions[j], goal)
     x, y, theta = (float(v) for v in search.trajectory.poses[-1])
     current = (x, y, theta)
+    tries = EdgeTries(edge, current, search.rng)
     length = len(search.trajectory)
     for attempt in range(search.options.max_samples):
         search.remaining()
         search.samples_tried += 1
         t0 = time.perf_counter()
-        motion = propose(edge, attempt, current, search.rng)
+        motion = tries.motion(attempt)
         search.motion_time += time.perf_counter() - t0
         if motion is None:
             search.failures["collision"] += 1

@@ -49,10 +49,35 @@ class Edge:
     goal: bool
 
 
-def propose(edge: Edge, attempt: int, current: Pose3, rng: np.random.Generator
+class EdgeTries:
+    """The motions of one edge's tries from one pose. A deterministic proposal (straight,
+    pivot, support) is made once: the two tries of a pair differ only by the rest the
+    planner adds before the odd one. Random tries draw from ``rng`` each time."""
+
+    def __init__(self, edge: Edge, current: Pose3, rng: np.random.Generator) -> None:
+        self.edge, self.current, self.rng = edge, current, rng
+        self.kinds = _try_order(edge, current)
+        self._made: dict[str, Motion | None] = {}
+
+    def kind(self, attempt: int) -> str:
+        """straight, pivot, support0 / support1 (first / second support) or random."""
+        return self.kinds[attempt // 2] if attempt // 2 < len(self.kinds) else "random"
+
+    def motion(self, attempt: int) -> Motion | None:
+        """The motion of try ``attempt``, or None if it would collide."""
+        kind = self.kind(attempt)
+        if kind not in self._made:
+            motion = propose(self.edge, kind, attempt, self.current, self.rng)
+            if kind == "random":
+                return motion
+            self._made[kind] = motion
+        return self._made[kind]
+
+
+def propose(edge: Edge, kind: str, attempt: int, current: Pose3, rng: np.random.Generator
             ) -> Motion | None:
-    """The motion of try ``attempt`` from ``current``, or None if it would collide."""
-    kind = try_kind(edge, attempt, current)
+    """A motion of ``kind`` from ``current`` (``attempt`` seeds the random samples), or
+    None if it would collide."""
     if kind == "pivot":
         return _pivot(edge, current)
     if kind.startswith("support"):
@@ -60,15 +85,14 @@ def propose(edge: Edge, attempt: int, current: Pose3, rng: np.random.Generator
     return _sample(edge, current, 0 if kind == "straight" else attempt, rng)
 
 
-def try_kind(edge: Edge, attempt: int, current: Pose3) -> str:
-    """straight, pivot, support0 / support1 (first / second support) or random."""
+def _try_order(edge: Edge, current: Pose3) -> tuple[str, ...]:
+    """The deterministic tries, in pairs; random ones follow."""
     if not edge.options.pivot_samples:
-        return "straight" if attempt < 2 else "random"
+        return ("straight",)
     turning = abs(_theta(edge) - current[2]) > 1e-9 and edge.scenario.plane == "sagittal"
     airborne = turning and not contact_vertices(edge.free, edge.scenario.object, current,
                                                 edge.options.contact_tolerance)
-    order = _AIRBORNE_TRIES if airborne else _TRIES
-    return order[attempt // 2] if attempt // 2 < len(order) else "random"
+    return _AIRBORNE_TRIES if airborne else _TRIES
 
 
 def _theta(edge: Edge) -> float:
