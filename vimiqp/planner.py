@@ -51,12 +51,13 @@ class _Frame:
 
 @dataclass
 class _Search:
-    """Mutable bookkeeping of one search (local to ``plan``)."""
+    """Mutable bookkeeping of one search (local to ``plan``; ``plan_contacts`` uses its
+    contact level alone, without a roadmap)."""
 
     scenario: Scenario
     options: PlannerOptions
-    roadmap: Roadmap
-    values: RoadmapValues
+    roadmap: Roadmap | None
+    values: RoadmapValues | None
     rng: np.random.Generator
     deadline: float
     progress: Progress | None
@@ -74,6 +75,11 @@ class _Search:
     edges_tried: int = 0
     samples_tried: int = 0
     final: CtoResult | None = None
+
+    def graph(self) -> tuple[Roadmap, RoadmapValues]:
+        """The roadmap and its values (only the forward pass asks, and ``plan`` sets them)."""
+        assert self.roadmap is not None and self.values is not None
+        return self.roadmap, self.values
 
     def remaining(self) -> float:
         left = self.deadline - time.perf_counter()
@@ -117,8 +123,7 @@ def plan_contacts(scenario: Scenario, legs: list[np.ndarray],
     infeasible at the first leg that fails, or timeout."""
     options = options or scenario.planner
     start = time.perf_counter()
-    roadmap = build_roadmap(scenario)  # unused by the contact level; _Search carries it
-    search = _Search(scenario, options, roadmap, value_iteration(roadmap),
+    search = _Search(scenario, options, None, None,
                      np.random.default_rng(options.seed), start + options.time_limit, None,
                      free=free_space(scenario.environment))
     search.trajectory.extend(np.array([scenario.start.as_tuple()]))
@@ -138,12 +143,13 @@ def plan_contacts(scenario: Scenario, legs: list[np.ndarray],
 
 def _run(search: _Search) -> tuple[str, str, tuple[int, ...]]:
     """The forward pass; returns (status, message, region path)."""
-    stack = [_Frame(search.roadmap.start_region, 1)]
+    roadmap, _ = search.graph()
+    stack = [_Frame(roadmap.start_region, 1)]
     try:
         while stack:
             frame = stack[-1]
             search.nodes_explored += 1
-            if frame.region == search.roadmap.goal_region and _reach_goal(search, frame):
+            if frame.region == roadmap.goal_region and _reach_goal(search, frame):
                 return "solved", "", tuple(f.region for f in stack)
             nxt = _expand(search, stack)
             if nxt is None:
@@ -168,7 +174,7 @@ def _expand(search: _Search, stack: list[_Frame]) -> _Frame | None:
     frame = stack[-1]
     on_path = frozenset(f.region for f in stack)
     path = tuple(f.region for f in stack)
-    successors = list(successors_by_value(search.roadmap, search.values, frame.region,
+    successors = list(successors_by_value(*search.graph(), frame.region,
                                           on_path | frame.tried))
     if search.options.successor_order == "random":  # ablation: no value-iteration guidance
         search.rng.shuffle(successors)
@@ -201,7 +207,7 @@ def _reach_goal(search: _Search, frame: _Frame) -> bool:
 def _try_edge(search: _Search, i: int, j: int, goal: bool) -> bool:
     """Sample motions from the current pose into region j (or to the goal) until one
     passes the contact optimisation; append it to the trajectory."""
-    regions = search.roadmap.regions
+    regions = search.graph()[0].regions
     edge = Edge(search.scenario, search.options, search.free, regions[i], regions[j], goal)
     x, y, theta = (float(v) for v in search.trajectory.poses[-1])
     current = (x, y, theta)
