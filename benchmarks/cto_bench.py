@@ -4,8 +4,10 @@ Run: ``.venv/bin/python benchmarks/cto_bench.py [RUNS] [STEPS ...]``. The 0.2 x 
 scenarios/peg.yaml is carried through the air (never touching floor or ceiling), drifting
 left by 0.3 m and turning by up to 10 degrees, with 2 fingers; feasibility calls, the
 median of RUNS (default 3) per length, time limit 120 s per call; then one final-cost call
-at 20 steps. Each HiGHS call is timed and labelled by phase: the one-piece ("coarse")
-MILP, the exact polish LPs, and the full ``mccormick_segments`` MILP when the polish fails.
+at 20 steps. Each solve is timed and labelled by phase: a constant grasp (facets pinned,
+``vimiqp.contact.schedules``), the one-piece ("coarse") MILP, the exact polish LPs, and
+the full ``mccormick_segments`` MILP when the polish fails. "solver s" is wall time of the
+solves through pyomo (its model updates included); "HiGHS s" is HiGHS's own run time.
 """
 
 from __future__ import annotations
@@ -31,19 +33,38 @@ TIME_LIMIT = 120.0
 
 
 class TimedSession(SolverSession):
-    """A SolverSession that records (number of binaries, seconds) of every solve."""
+    """A SolverSession that records (phase, seconds) of every solve."""
 
     log: list[tuple[str, float]] = []  # noqa: RUF012 - one benchmark process, read after each call
 
-    def solve(self, time_limit: float, rel_gap: float = 1e-4) -> SolveOutcome:
-        out = super().solve(time_limit, rel_gap)
-        free_bins = sum(1 for v in self.model.component_data_objects()
-                        if getattr(v, "is_binary", lambda: False)() and not v.fixed)
-        pieces = len(self.model.K)
-        kind = ("polish" if free_bins == 0 else
-                "coarse MILP" if pieces == 1 else f"{pieces}-piece MILP")
-        TimedSession.log.append((kind, out.seconds))
+    def solve(self, time_limit: float, rel_gap: float = 1e-4,
+              warm_start: bool = False) -> SolveOutcome:
+        out = super().solve(time_limit, rel_gap, warm_start)
+        TimedSession.log.append((_phase(self.model), out.seconds))
         return out
+
+
+def _phase(model) -> str:  # noqa: ANN001 - a pyomo model
+    free = [v for v in model.component_data_objects()
+            if getattr(v, "is_binary", lambda: False)() and v.lb != v.ub]
+    if not free:
+        return "polish"
+    if all(v.lb == v.ub for v in model.T.values()):
+        return "grasp"
+    pieces = len(model.K)
+    return "coarse MILP" if pieces == 1 else f"{pieces}-piece MILP"
+
+
+HIGHS_RUNS: list[float] = []
+_highs_run = highspy.Highs.run
+
+
+def _timed_run(self: highspy.Highs) -> object:
+    start = time.perf_counter()
+    try:
+        return _highs_run(self)
+    finally:
+        HIGHS_RUNS.append(time.perf_counter() - start)
 
 
 def cpu_model() -> str:
@@ -63,6 +84,7 @@ def carry(steps: int) -> np.ndarray:
 def one_call(scenario: Scenario, steps: int, with_cost: bool) -> dict[str, object]:
     problem = build_problem(scenario, carry(steps), scenario.planner, with_cost=with_cost)
     TimedSession.log = []
+    HIGHS_RUNS.clear()
     t0 = time.perf_counter()
     result = solve_cto(problem, TIME_LIMIT)
     wall = time.perf_counter() - t0
@@ -70,9 +92,9 @@ def one_call(scenario: Scenario, steps: int, with_cost: bool) -> dict[str, objec
     for kind, sec in TimedSession.log:
         phases[kind] = phases.get(kind, 0.0) + sec
     return {"status": result.status, "wall": wall, "build": result.build_time,
-            "solver": sum(phases.values()), "phases": phases, "size": result.size,
-            "polished": result.polished, "gap": result.gap, "objective": result.objective,
-            "torque": result.torque_residual}
+            "solver": sum(phases.values()), "highs": sum(HIGHS_RUNS), "phases": phases,
+            "size": result.size, "polished": result.polished, "gap": result.gap,
+            "objective": result.objective, "torque": result.torque_residual}
 
 
 def row(steps: int, calls: list[dict[str, object]]) -> str:
@@ -86,20 +108,21 @@ def row(steps: int, calls: list[dict[str, object]]) -> str:
                       for k in phase_names)
     return (f"| {steps} | {size.get('variables')} | {size.get('binaries')} | "  # type: ignore[attr-defined]
             f"{size.get('constraints')} | {statuses} | {med('wall'):.3f} | {med('build'):.3f} | "  # type: ignore[attr-defined]
-            f"{med('solver'):.3f} | {phases} | {sum(bool(c['polished']) for c in calls)}/"
-            f"{len(calls)} |")
+            f"{med('solver'):.3f} | {med('highs'):.3f} | {phases} | "
+            f"{sum(bool(c['polished']) for c in calls)}/{len(calls)} |")
 
 
 def main(runs: int, lengths: list[int]) -> None:
     optimise.SolverSession = TimedSession  # type: ignore[misc]
+    highspy.Highs.run = _timed_run  # type: ignore[method-assign]
     scenario = load_scenario(PEG)
     print(f"machine: {os.cpu_count()} cores, {cpu_model()}; Python "
           f"{platform.python_version()}, HiGHS {highspy.Highs().version()}")
     print(f"peg object, 2 fingers, mccormick_segments={scenario.planner.mccormick_segments}, "
           f"median of {runs}, time limit {TIME_LIMIT:.0f} s (size of the last model solved)")
-    print("| steps | vars | bins | cons | status | wall s | build s | solver s | "
+    print("| steps | vars | bins | cons | status | wall s | build s | solver s | HiGHS s | "
           "solver s by phase | polished |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for steps in lengths:
         calls = [one_call(scenario, steps, with_cost=False) for _ in range(runs)]
         print(row(steps, calls), flush=True)

@@ -210,9 +210,10 @@ def _cost_of(P: CtoProblem, sol: ContactSolution) -> float:  # noqa: N803
 
 
 def test_final_cost_solve_is_optimal_and_no_worse_than_feasibility() -> None:
-    """Short lift (5 steps): the 20-step cost solve does not converge in test time,
-    see docs/performance.md."""
-    poses = _lift(5, dy=0.01)
+    """A 20-step lift: proven within the 1e-3 gap (the best is both fingers under the
+    square, sharing its weight; measured 11 s). The 20-step carry of the peg is not
+    proven yet, see docs/performance.md."""
+    poses = _lift(20, dy=0.01)
     P0, feasible = _solve(_scenario(), poses)
     P, best = _solve(_scenario(), poses, with_cost=True)
     assert feasible.solution is not None and best.solution is not None

@@ -48,6 +48,8 @@ class PlannerOptions:
     coarse_segments: int = 1  # envelope pieces of the first (relaxed) solve
     polish_rounds: int = 6  # linearised exact-torque LPs (trust radius halved) before giving up
     exact_polish: bool = True  # re-solve with contact points fixed so torques are exact
+    grasp_candidates: int = 16  # constant grasps tried before a feasibility call's MILP
+    grasp_min_steps: int = 10  # ... in calls of at least this many steps (short: MILP first)
     oa_iterations: int = 20  # outer-approximation rounds of the final (cost) solve
     incremental: bool = True  # solve only a window of recent steps plus the new motion
     window: int = 2  # steps of the accepted prefix left free in incremental mode
@@ -70,6 +72,9 @@ class PlannerOptions:
         _check(self.mccormick_segments >= 1, "mccormick_segments", "at least 1",
                self.mccormick_segments)
         _check(self.window >= 0, "window", "0 or more", self.window)
+        _check(self.grasp_candidates >= 0, "grasp_candidates", "0 or more",
+               self.grasp_candidates)
+        _check(self.grasp_min_steps >= 1, "grasp_min_steps", "at least 1", self.grasp_min_steps)
         _check(self.successor_order in ("value", "random"), "successor_order",
                "'value' or 'random'", self.successor_order)
         _check(0 <= self.p_inside and 0 <= self.p_edge and self.p_inside + self.p_edge <= 1,

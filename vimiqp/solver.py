@@ -29,8 +29,11 @@ Status = Literal["optimal", "feasible", "infeasible", "time_limit"]
 
 # Measured on the contact optimisation (docs/performance.md): a small cut pool keeps HiGHS
 # from spending its time in root-node separation on these short-lived feasibility MILPs.
+# HiGHS's active-set QP solver can cycle at a degenerate start (seen: 240,000 iterations
+# in 10 s without moving, on a squeezing grasp); the limit (about 0.4 s) stops it at its
+# feasible start, a valid if poor upper bound, where it would otherwise use the whole call.
 HIGHS_OPTIONS: dict[str, Any] = {"mip_pool_soft_limit": 500, "threads": 1, "output_flag": False,
-                                 "random_seed": 0}
+                                 "qp_iteration_limit": 10000, "random_seed": 0}
 
 
 @dataclass(frozen=True)
@@ -62,12 +65,18 @@ class SolverSession:
                 raise SolverError(f"solver {solver!r} is not installed or not licensed "
                                   f"(install it, or use --solver highs: pip install highspy)")
 
-    def solve(self, time_limit: float, rel_gap: float = 1e-4) -> SolveOutcome:
-        """Solve the model as it now stands; load the solution into it if there is one."""
+    def solve(self, time_limit: float, rel_gap: float = 1e-4,
+              warm_start: bool = False) -> SolveOutcome:
+        """Solve the model as it now stands; load the solution into it if there is one.
+
+        ``warm_start``: offer the values now in the model's variables as a first
+        incumbent (HiGHS only; others ignore it)."""
         time_limit = max(time_limit, 0.01)
         start = time.perf_counter()
         try:
             if self.name == "highs":
+                if warm_start:
+                    self._offer_start()
                 outcome = self._solve_highs(time_limit, rel_gap)
             else:
                 outcome = self._solve_legacy(time_limit, rel_gap)
@@ -104,6 +113,19 @@ class SolverSession:
         if has:
             return "feasible", objective, bound
         raise SolverError(f"highs ended with {tc.name}")
+
+    def _offer_start(self) -> None:
+        """Pass the model's values to HiGHS as a MIP start: synchronise the persistent
+        model first, so that no change between now and the run discards the start."""
+        self._solver.update()
+        highs = self._solver._solver_model
+        columns = self._solver._pyomo_var_to_solver_var_map
+        index, value = [], []
+        for v in self.model.component_data_objects(pyo.Var):
+            if id(v) in columns and v.value is not None:
+                index.append(columns[id(v)])
+                value.append(float(v.value))
+        highs.setSolution(len(index), np.array(index, dtype=np.int32), np.array(value))
 
     def _drop_stale_hessian(self) -> None:
         """Clear HiGHS's Hessian when the active objective is linear. pyomo's persistent

@@ -319,14 +319,16 @@ def add_cost(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
     variables eta >= x^2 so that an outer-approximation loop can add tangent cuts."""
     o = P.options
     mu = P.mu_finger
-    m.beta = pyo.Var(m.C, m.S, bounds=(0.0, P.max_normal_force))
-    m.margin = pyo.ConstraintList()
     scale = 1.0 / np.sqrt(1 + mu * mu)  # distance to the cone's edge per unit of slack
+    beta_max = scale * mu * P.max_normal_force  # the widest cone: full force, no tangent
+    m.beta = pyo.Var(m.C, m.S, bounds=(0.0, beta_max))
+    m.margin = pyo.ConstraintList()
     for c in m.C:
         for t in m.S:
             for sign in (-1.0, 1.0):
                 slack = sum(mu * m.fn[c, f, t] + sign * m.ft[c, f, t] for f in m.F)
                 m.margin.add(m.beta[c, t] <= scale * slack)
+            _tighten_margin(m, c, t, mu, beta_max)
     terms = _square_terms(m, P)
     m.Q = pyo.Set(initialize=range(len(terms)))
     m.q = pyo.Var(m.Q)
@@ -337,6 +339,19 @@ def add_cost(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
     margin = o.weight_margin * sum(m.beta[c, t] for c in m.C for t in m.S)
     m.objective = pyo.Objective(expr=sum(m.q_weight[i] * m.eta[i] for i in m.Q) - margin)
     m.margin_term = pyo.Expression(expr=margin)
+
+
+def _tighten_margin(m: pyo.ConcreteModel, c: int, t: int, mu: float, beta_max: float) -> None:
+    """Valid for every integer schedule, and what makes the master's bound useful: in the
+    relaxation a finger half on two opposite facets could push on both, its forces
+    cancelling, and collect a margin for nothing (seen: a bound of 1.2 under a cost of 25).
+    The margin is zero off contact and is measured on the touched facet's own cone."""
+    scale = 1.0 / np.sqrt(1 + mu * mu)
+    m.margin.add(m.beta[c, t] <= beta_max * m.contact[c, t])
+    for f in m.F:
+        for sign in (-1.0, 1.0):
+            slack = mu * m.fn[c, f, t] + sign * m.ft[c, f, t]
+            m.margin.add(m.beta[c, t] <= scale * slack + beta_max * (1 - m.T[c, f, t]))
 
 
 def _square_terms(m: pyo.ConcreteModel, P: CtoProblem) -> list[tuple[float, object]]:  # noqa: N803

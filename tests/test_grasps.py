@@ -1,0 +1,66 @@
+"""Constant-grasp schedules (vimiqp.contact.schedules) and their use by solve_cto.
+
+A grasp is only a first guess: when it works the solution must be exact physics (the
+same balances as every other solve), when none works the MILP must still decide.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from test_contact import _assert_balanced, _lift, _scenario, _solve
+
+from vimiqp.contact import FingerBoundary, build_problem
+from vimiqp.contact.schedules import grasp_schedules
+from vimiqp.options import PlannerOptions
+
+
+def test_without_a_boundary_each_multiset_of_facets_is_tried_once() -> None:
+    P = build_problem(_scenario(), _lift(10), PlannerOptions())
+    grasps = grasp_schedules(P, limit=100)
+    # 2 interchangeable fingers, each off or on one of 4 facets: C(5 + 1, 2) = 15
+    assert len(grasps) == 15
+    assert len({tuple(sorted(g.facets, key=lambda f: 9 if f is None else f))
+                for g in grasps}) == 15
+    assert grasps[0].facets == (None, None)  # fewest new contacts first
+    assert [g.touching for g in grasps] == sorted(g.touching for g in grasps)
+    assert len(grasp_schedules(P, limit=4)) == 4 and grasp_schedules(P, limit=0) == ()
+
+
+def test_a_held_facet_is_kept_or_released_but_never_swapped() -> None:
+    boundary = FingerBoundary(positions=np.array([[0.0, 0.3], [0.5, 0.5]]),
+                              positions_before=np.array([[0.0, 0.3], [0.5, 0.5]]),
+                              facet=(0, None), s=(0.5, 0.0))
+    poses = _lift(12)
+    P = build_problem(_scenario(), poses, PlannerOptions(), first_step=2, boundary=boundary)
+    grasps = grasp_schedules(P, limit=100)
+    assert grasps[0].facets == (0, None)  # the boundary's contacts, unchanged
+    assert {g.facets[0] for g in grasps} == {0, None}
+    assert len(grasps) == 2 * 5
+
+
+def test_long_carry_is_held_by_one_grasp_with_exact_physics() -> None:
+    """12 steps (at least grasp_min_steps): a constant grasp solves it, polished to
+    exact torques, each finger on one facet (or none) throughout."""
+    P, r = _solve(_scenario(), _lift(12, dy=0.01))
+    assert r.status == "feasible" and r.solution is not None and r.polished
+    assert r.grasp is not None and r.grasp == tuple(
+        None if f < 0 else int(f) for f in r.solution.facets[:, 0])
+    for held in r.solution.facets:
+        assert len(set(held.tolist())) == 1
+    assert (r.solution.facets >= 0).any(axis=0).all()
+    _assert_balanced(P, r.solution)
+
+
+def test_when_no_grasp_works_the_milp_still_proves_infeasibility() -> None:
+    # 2.5 kg weighs 24.5 N > 2 fingers x 10 N: every grasp fails, and so must the MILP.
+    P, r = _solve(_scenario(mass=2.5), _lift(12))
+    assert len(P.steps) >= P.options.grasp_min_steps
+    assert r.status == "infeasible" and r.solution is None
+
+
+def test_grasps_can_be_switched_off() -> None:
+    P, r = _solve(_scenario(), _lift(12, dy=0.01), grasp_candidates=0)
+    assert r.status == "feasible" and r.solution is not None and r.grasp is None
+    for i, t in enumerate(P.steps):  # the MILP's schedule; its torques may be the envelope's
+        total = r.solution.forces[:, i].sum(axis=0)
+        assert np.allclose(total, P.mass * (P.acceleration[t] - P.gravity), atol=1e-6)

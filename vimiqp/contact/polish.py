@@ -1,0 +1,202 @@
+"""The exact-torque polish of a solved contact schedule, and the pinning and objective
+helpers that the solve loops share.
+
+With every binary fixed the model is convex but for the product w = s g of each finger's
+contact point and normal moment (the envelope's only job). The polish replaces the
+envelope by that product, made linear by fixing one factor, or by sequential linear
+programming when neither factor of the envelope's solution admits exact torques.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from typing import Any
+
+import pyomo.environ as pyo
+
+from vimiqp.contact.problem import CtoProblem
+from vimiqp.errors import SolverError
+from vimiqp.solver import SolveOutcome, SolverSession
+
+log = logging.getLogger(__name__)
+
+def free_binaries(m: pyo.ConcreteModel) -> list[pyo.Var]:
+    return [v for v in m.component_data_objects(pyo.Var) if v.is_binary() and not v.fixed]
+
+
+Pinned = list[tuple[pyo.Var, float | None, float | None]]
+
+
+def fix(variables: list[pyo.Var], integral: bool) -> Pinned:
+    """Pin variables at their values through their bounds, not ``Var.fix()``: the
+    persistent solver then only changes column bounds, where fixing would make it
+    rebuild every constraint that mentions them (measured: 2/3 of planning time)."""
+    saved: Pinned = []
+    for v in variables:
+        value = pyo.value(v)
+        saved.append((v, v.lb, v.ub))
+        if integral:
+            value = round(value)
+            v.domain = pyo.Reals  # a QP with integer columns is refused, even pinned ones
+        v.setlb(value)
+        v.setub(value)
+    return saved
+
+
+def unfix(saved: Pinned, integral: bool) -> None:
+    for v, lb, ub in saved:
+        if integral:
+            v.domain = pyo.Binary
+        v.setlb(lb)
+        v.setub(ub)
+
+
+def polish(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+            deadline: float, linearise: bool = True) -> bool:
+    """Replace the envelope by the exact product w = s * g, keeping the contact schedule.
+
+    With the binaries fixed the only non-convexity left is s * g. First the contact
+    points, then the normal forces of the envelope solution are kept (one LP, or QP with
+    the cost); if neither has an exact solution, sequential linear programming: the
+    product linearised at the current point within a trust radius of s that halves each
+    round, each LP minimising the linearisation's violation and followed by the exact
+    LP with the new contact points fixed; once that is feasible the solution is exact.
+    With the cost, a last QP optimises J with s fixed."""
+    binaries = free_binaries(m)
+    pinned = fix(binaries, integral=True)
+    m.env.deactivate()  # the exact product replaces the envelope: s may leave its piece
+    try:
+        return _polish_fixed(m, P, session, deadline, linearise)
+    finally:
+        m.env.activate()
+        unfix(pinned, integral=True)
+
+
+def _polish_fixed(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+                  deadline: float, linearise: bool) -> bool:
+    """The polish with the contact schedule fixed (see ``polish``)."""
+    if P.with_cost:
+        set_quadratic_objective(m, P)
+    direct = any(_exact_solve(m, P, session, deadline, name) for name in ("s", "fn"))
+    if P.with_cost:
+        restore_linear_objective(m)
+    if direct or not linearise:  # direct: the envelope's contact points admit exact torques
+        return direct
+    m.objective.deactivate()
+    m.slack_up = pyo.Var(m.C, m.S, domain=pyo.NonNegativeReals)
+    m.slack_down = pyo.Var(m.C, m.S, domain=pyo.NonNegativeReals)
+    m.slack_objective = pyo.Objective(expr=sum(m.slack_up[i] + m.slack_down[i]
+                                               for i in m.slack_up))
+    ok, radius = False, 0.5
+    for _ in range(P.options.polish_rounds):
+        violation = _linearised_solve(m, P, session, deadline, radius)
+        log.debug("polish, product linearised within %.3g of s: violation %s", radius,
+                  violation)
+        if violation is None:
+            break
+        if _exact_solve(m, P, session, deadline, "s"):
+            ok = True
+            break
+        radius *= 0.5
+    for name in ("slack_objective", "slack_up", "slack_down"):
+        m.del_component(name)
+    m.objective.activate()
+    if ok and P.with_cost:
+        set_quadratic_objective(m, P)
+        _exact_solve(m, P, session, deadline, "s")
+        restore_linear_objective(m)
+    return ok
+
+
+def _exact_solve(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+                 deadline: float, fixed_name: str) -> bool:
+    """One LP (QP with the cost) with ``fixed_name`` ("s" or "fn") pinned and the exact
+    w = s g, now linear; whether it has a solution (if not, the model keeps its values)."""
+    pinned = fix(list(getattr(m, fixed_name).values()), integral=False)
+    m.exact = pyo.ConstraintList()
+    for c in m.C:
+        for t in m.S:
+            if fixed_name == "s":  # w = s g with s pinned: linear in the forces
+                product = pyo.value(m.s[c, t]) * _normal_moment(m, P, c, t)
+            else:  # with the normal forces pinned: linear in s
+                product = m.s[c, t] * pyo.value(_normal_moment(m, P, c, t))
+            m.exact.add(sum(m.wk[c, t, k] for k in m.K) == product)
+    try:
+        outcome = solve_qp(m, session, deadline)
+    finally:
+        unfix(pinned, integral=False)
+        m.del_component(m.exact)
+    return outcome.has_solution
+
+
+def _normal_moment(m: pyo.ConcreteModel, P: CtoProblem, c: int, t: int) -> Any:  # noqa: N803
+    """g of w = s g: facet length times normal force, summed over facets (only the
+    touched facet's force is non-zero)."""
+    return sum(float(P.facet_length[f]) * m.fn[c, f, t] for f in m.F)
+
+
+def _linearised_solve(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+                      deadline: float, radius: float) -> float | None:
+    """One sequential-linear-programming step on w = s g: the product linearised at the
+    loaded point (s0, g0), w = s0 g + g0 s - s0 g0 + slack, with s kept within
+    ``radius`` of s0 (the error left is (s - s0)(g - g0), which the shrinking radius
+    drives to zero; alternating LPs in s and g, tried before, stall at partial optima).
+    Returns the slack left, or None without a solution (the model keeps its values)."""
+    saved: Pinned = []
+    m.exact = pyo.ConstraintList()
+    for c in m.C:
+        for t in m.S:
+            s0 = float(pyo.value(m.s[c, t]))
+            g = _normal_moment(m, P, c, t)
+            g0 = float(pyo.value(g))
+            var = m.s[c, t]
+            saved.append((var, var.lb, var.ub))
+            var.setlb(max(var.lb, s0 - radius))
+            var.setub(min(var.ub, s0 + radius))
+            gap = sum(m.wk[c, t, k] for k in m.K) - (s0 * g + g0 * var - s0 * g0)
+            m.exact.add(gap == m.slack_up[c, t] - m.slack_down[c, t])
+    try:
+        outcome = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
+    finally:
+        unfix(saved, integral=False)
+        m.del_component(m.exact)
+    if not outcome.has_solution:
+        return None
+    return float(sum(pyo.value(m.slack_up[i]) + pyo.value(m.slack_down[i])
+                     for i in m.slack_up))
+
+
+def set_quadratic_objective(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
+    m.objective.deactivate()
+    if hasattr(m, "qp_objective"):
+        m.del_component(m.qp_objective)
+    m.qp_objective = pyo.Objective(expr=sum(m.q_weight[i] * m.q[i] ** 2 for i in m.Q)
+                                   - m.margin_term)
+
+
+def restore_linear_objective(m: pyo.ConcreteModel) -> None:
+    if hasattr(m, "qp_objective"):
+        m.del_component(m.qp_objective)
+    m.objective.activate()
+
+
+def cost_value(m: pyo.ConcreteModel, P: CtoProblem) -> float:  # noqa: N803
+    """J evaluated exactly (true squares) at the loaded solution."""
+    return float(sum(m.q_weight[i] * pyo.value(m.q[i]) ** 2 for i in m.Q)
+                 - pyo.value(m.margin_term))
+
+
+def solve_qp(m: pyo.ConcreteModel, session: SolverSession, deadline: float) -> SolveOutcome:
+    """Solve with binaries fixed. HiGHS's active-set QP solver sometimes ends in "Solve
+    error" (optimal but with ~1e-5 primal infeasibility, cf. ERGO-Code/HiGHS#2973); then
+    the LP with the outer-approximation objective is solved instead: its point is just
+    as feasible, and the caller evaluates its true J."""
+    try:
+        return session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
+    except SolverError as exc:
+        if not hasattr(m, "qp_objective"):
+            raise
+        log.debug("QP with binaries fixed failed (%s); solving its linearisation", exc)
+    restore_linear_objective(m)
+    return session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
