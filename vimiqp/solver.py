@@ -92,7 +92,11 @@ class SolverSession:
         from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
 
         self._drop_stale_hessian()
-        res = self._solver.solve(self.model, time_limit=time_limit, rel_gap=rel_gap,
+        # HiGHS compares time_limit with its run clock, which adds up over every run of
+        # one Highs object: after a long master, the next LP would stop at once.
+        highs = getattr(self._solver, "_solver_model", None)
+        spent = float(highs.getRunTime()) if highs is not None else 0.0
+        res = self._solver.solve(self.model, time_limit=time_limit + spent, rel_gap=rel_gap,
                                  load_solutions=False,
                                  raise_exception_on_nonoptimal_result=False,
                                  solver_options=dict(HIGHS_OPTIONS), tee=self.tee)

@@ -22,12 +22,15 @@ from vimiqp.contact.decode import ContactSolution, decode, residuals
 from vimiqp.contact.model import build_model
 from vimiqp.contact.polish import (
     Pinned,
+    add_cuts,
     cost_value,
     fix,
     free_binaries,
     polish,
     restore_linear_objective,
+    restore_values,
     set_quadratic_objective,
+    snapshot,
     solve_qp,
     unfix,
 )
@@ -181,13 +184,6 @@ def _relative_gap(objective: float | None, bound: float | None) -> float | None:
     return max(objective - bound, 0.0) / max(abs(objective), 1e-6)
 
 
-def _add_cuts(m: pyo.ConcreteModel, points: np.ndarray) -> None:
-    """Tangent cuts eta_i >= 2 a x_i - a^2 of the squares at the points a."""
-    for i, a in enumerate(points):
-        if abs(a) > 1e-9:
-            m.cuts.add(m.eta[i] >= 2 * a * m.q[i] - a * a)
-
-
 def _outer_approximation(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
                          deadline: float, grasps: tuple[Grasp, ...] = ()
                          ) -> tuple[SolveOutcome, float | None]:
@@ -199,7 +195,7 @@ def _outer_approximation(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSes
     loaded in the model."""
     scale = np.array([1.0 if m.q_weight[i] == P.options.weight_force else 10.0 for i in m.Q])
     for sign in (-1.0, 1.0):
-        _add_cuts(m, sign * scale)
+        add_cuts(m, sign * scale)
     binaries = free_binaries(m)
     best_value, best_values = _best_grasp(m, P, session, deadline, grasps, binaries)
     if best_values is None:
@@ -208,7 +204,7 @@ def _outer_approximation(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSes
             return first, None
         best_value, best_values = _upper_bound(m, P, session, deadline, binaries)
     else:
-        _restore(m, best_values)
+        restore_values(m, best_values)
     bound = None
     for _ in range(P.options.oa_iterations):
         if time.perf_counter() >= deadline:
@@ -219,7 +215,7 @@ def _outer_approximation(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSes
             break
         if master.status == "optimal" and master.bound is not None:
             bound = master.bound if bound is None else max(bound, master.bound)
-        _add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
+        add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
         value, values = _upper_bound(m, P, session, deadline, binaries)
         if value < best_value:
             best_value, best_values = value, values
@@ -230,7 +226,7 @@ def _outer_approximation(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSes
             break
     if best_values is None:
         return SolveOutcome("time_limit", None, None, 0.0), None
-    _restore(m, best_values)
+    restore_values(m, best_values)
     return SolveOutcome("feasible", best_value, bound, 0.0), bound
 
 
@@ -280,21 +276,11 @@ def _upper_bound(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  #
     pinned = fix(binaries, integral=True)
     set_quadratic_objective(m, P)
     try:
-        upper = solve_qp(m, session, deadline)
+        upper = solve_qp(m, P, session, deadline)
         if not upper.has_solution:
             return np.inf, None
-        _add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
-        return cost_value(m, P), _snapshot(m)
+        add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
+        return cost_value(m, P), snapshot(m)
     finally:
         restore_linear_objective(m)
         unfix(pinned, integral=True)
-
-
-def _snapshot(m: pyo.ConcreteModel) -> dict[int, float | None]:
-    return {id(v): v.value for v in m.component_data_objects(pyo.Var)}
-
-
-def _restore(m: pyo.ConcreteModel, values: dict[int, float | None]) -> None:
-    for v in m.component_data_objects(pyo.Var):
-        if id(v) in values and not v.fixed:
-            v.set_value(values[id(v)], skip_validation=True)

@@ -13,6 +13,7 @@ import logging
 import time
 from typing import Any
 
+import numpy as np
 import pyomo.environ as pyo
 
 from vimiqp.contact.problem import CtoProblem
@@ -20,6 +21,10 @@ from vimiqp.errors import SolverError
 from vimiqp.solver import SolveOutcome, SolverSession
 
 log = logging.getLogger(__name__)
+
+CUTTING_PLANE_ROUNDS = 40  # LPs of the cutting-plane fallback for one fixed-schedule QP
+CUTTING_PLANE_GAP = 1e-5  # relative distance of its last LP value to the true J
+DESCENT_PENALTY = 1e3  # J per N m of linearisation error in the cost descent's LPs
 
 def free_binaries(m: pyo.ConcreteModel) -> list[pyo.Var]:
     return [v for v in m.component_data_objects(pyo.Var) if v.is_binary() and not v.fixed]
@@ -81,32 +86,95 @@ def _polish_fixed(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  
     direct = any(_exact_solve(m, P, session, deadline, name) for name in ("s", "fn"))
     if P.with_cost:
         restore_linear_objective(m)
+    if direct and P.with_cost:
+        _descend_cost(m, P, session, deadline)
     if direct or not linearise:  # direct: the envelope's contact points admit exact torques
         return direct
-    m.objective.deactivate()
+    _add_slacks(m, cost_weight=0.0, penalty=1.0)
+    ok, radius = False, 0.5
+    try:
+        for _ in range(P.options.polish_rounds):
+            violation = _linearised_solve(m, P, session, deadline, radius)
+            log.debug("polish, product linearised within %.3g of s: violation %s", radius,
+                      violation)
+            if violation is None:
+                break
+            if _exact_solve(m, P, session, deadline, "s"):
+                ok = True
+                break
+            radius *= 0.5
+    finally:
+        _drop_slacks(m)
+    if ok and P.with_cost:
+        _descend_cost(m, P, session, deadline)
+    return ok
+
+
+def _add_slacks(m: pyo.ConcreteModel, cost_weight: float, penalty: float) -> None:
+    """Slacks of the linearised product and the (inactive) objective that prices them:
+    ``penalty`` per N m of error, plus ``cost_weight`` times the model's objective."""
     m.slack_up = pyo.Var(m.C, m.S, domain=pyo.NonNegativeReals)
     m.slack_down = pyo.Var(m.C, m.S, domain=pyo.NonNegativeReals)
-    m.slack_objective = pyo.Objective(expr=sum(m.slack_up[i] + m.slack_down[i]
-                                               for i in m.slack_up))
-    ok, radius = False, 0.5
-    for _ in range(P.options.polish_rounds):
-        violation = _linearised_solve(m, P, session, deadline, radius)
-        log.debug("polish, product linearised within %.3g of s: violation %s", radius,
-                  violation)
-        if violation is None:
-            break
-        if _exact_solve(m, P, session, deadline, "s"):
-            ok = True
-            break
-        radius *= 0.5
+    error = sum(m.slack_up[i] + m.slack_down[i] for i in m.slack_up)
+    expr = penalty * error + (cost_weight * m.objective.expr if cost_weight else 0.0)
+    m.slack_objective = pyo.Objective(expr=expr)
+    m.slack_objective.deactivate()
+
+
+def _drop_slacks(m: pyo.ConcreteModel) -> None:
     for name in ("slack_objective", "slack_up", "slack_down"):
         m.del_component(name)
-    m.objective.activate()
-    if ok and P.with_cost:
-        set_quadratic_objective(m, P)
-        _exact_solve(m, P, session, deadline, "s")
+
+
+def _exact_cost(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+                deadline: float) -> bool:
+    """J's QP with the loaded contact points fixed (exact torques)."""
+    set_quadratic_objective(m, P)
+    try:
+        return _exact_solve(m, P, session, deadline, "s")
+    finally:
         restore_linear_objective(m)
-    return ok
+
+
+def _descend_cost(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+                  deadline: float) -> None:
+    """Lower J from an exact solution by moving the contact points: the product
+    linearised within a trust radius of s, J's epigraph plus a heavy price on the
+    linearisation's error as the LP objective; a step is kept only if the exact QP with
+    its contact points lowers J, else the radius halves. The sequential LP that found
+    the exact solution only minimised the error, so its J can be far off (seen: 139
+    where the envelope's was 27)."""
+    _exact_cost(m, P, session, deadline)
+    best, kept = cost_value(m, P), snapshot(m)
+    start, radius = best, 0.25
+    _add_slacks(m, cost_weight=1.0, penalty=DESCENT_PENALTY)
+    try:
+        for _ in range(P.options.polish_rounds):
+            if time.perf_counter() >= deadline:
+                break
+            add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
+            stepped = _linearised_solve(m, P, session, deadline, radius) is not None
+            if stepped and _exact_cost(m, P, session, deadline) \
+                    and cost_value(m, P) < best - 1e-9 * max(abs(best), 1.0):
+                best, kept = cost_value(m, P), snapshot(m)
+            else:
+                restore_values(m, kept)
+                radius *= 0.5
+    finally:
+        _drop_slacks(m)
+        restore_values(m, kept)
+    log.debug("cost descent over the contact points: J %.6g -> %.6g", start, best)
+
+
+def snapshot(m: pyo.ConcreteModel) -> dict[int, float | None]:
+    """The values of every variable of ``m`` (by id), to put back with ``restore_values``."""
+    return {id(v): v.value for v in m.component_data_objects(pyo.Var)}
+
+
+def restore_values(m: pyo.ConcreteModel, values: dict[int, float | None]) -> None:
+    for v in m.component_data_objects(pyo.Var):
+        if id(v) in values and not v.fixed:
+            v.set_value(values[id(v)], skip_validation=True)
 
 
 def _exact_solve(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
@@ -123,7 +191,7 @@ def _exact_solve(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  #
                 product = m.s[c, t] * pyo.value(_normal_moment(m, P, c, t))
             m.exact.add(sum(m.wk[c, t, k] for k in m.K) == product)
     try:
-        outcome = solve_qp(m, session, deadline)
+        outcome = solve_qp(m, P, session, deadline)
     finally:
         unfix(pinned, integral=False)
         m.del_component(m.exact)
@@ -156,9 +224,13 @@ def _linearised_solve(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSessio
             var.setub(min(var.ub, s0 + radius))
             gap = sum(m.wk[c, t, k] for k in m.K) - (s0 * g + g0 * var - s0 * g0)
             m.exact.add(gap == m.slack_up[c, t] - m.slack_down[c, t])
+    m.objective.deactivate()
+    m.slack_objective.activate()
     try:
         outcome = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
     finally:
+        m.slack_objective.deactivate()
+        m.objective.activate()
         unfix(saved, integral=False)
         m.del_component(m.exact)
     if not outcome.has_solution:
@@ -187,16 +259,46 @@ def cost_value(m: pyo.ConcreteModel, P: CtoProblem) -> float:  # noqa: N803
                  - pyo.value(m.margin_term))
 
 
-def solve_qp(m: pyo.ConcreteModel, session: SolverSession, deadline: float) -> SolveOutcome:
-    """Solve with binaries fixed. HiGHS's active-set QP solver sometimes ends in "Solve
-    error" (optimal but with ~1e-5 primal infeasibility, cf. ERGO-Code/HiGHS#2973); then
-    the LP with the outer-approximation objective is solved instead: its point is just
-    as feasible, and the caller evaluates its true J."""
-    try:
+def solve_qp(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+             deadline: float) -> SolveOutcome:
+    """Solve with binaries fixed (the QP of J when the model has one, else as it stands).
+
+    HiGHS's active-set QP solver sometimes ends in "Solve error" (optimal but with ~1e-5
+    primal infeasibility, cf. ERGO-Code/HiGHS#2973) or cycles until its iteration limit at
+    its feasible start; then the same convex problem is solved by cutting planes."""
+    if not hasattr(m, "qp_objective"):
         return session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
+    try:
+        outcome = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
+        if outcome.status == "optimal" or not outcome.has_solution:
+            return outcome
+        log.debug("QP with binaries fixed stopped early; solving it by cutting planes")
     except SolverError as exc:
-        if not hasattr(m, "qp_objective"):
-            raise
-        log.debug("QP with binaries fixed failed (%s); solving its linearisation", exc)
+        log.debug("QP with binaries fixed failed (%s); solving it by cutting planes", exc)
     restore_linear_objective(m)
-    return session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
+    return _cutting_planes(m, P, session, deadline)
+
+
+def _cutting_planes(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+                    deadline: float) -> SolveOutcome:
+    """Kelley's method on J: LPs with the epigraph objective, tangent cuts added at each
+    point, until the LP value is within ``CUTTING_PLANE_GAP`` of the true J there (a
+    single LP, as before, stopped far from the optimum: J 139 against 27 on a carry)."""
+    outcome = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
+    for _ in range(CUTTING_PLANE_ROUNDS):
+        if not outcome.has_solution or outcome.objective is None \
+                or time.perf_counter() >= deadline:
+            break
+        true = cost_value(m, P)
+        if true - outcome.objective <= CUTTING_PLANE_GAP * max(abs(true), 1.0):
+            break
+        add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
+        outcome = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
+    return outcome
+
+
+def add_cuts(m: pyo.ConcreteModel, points: np.ndarray) -> None:
+    """Tangent cuts eta_i >= 2 a x_i - a^2 of the squares at the points a."""
+    for i, a in enumerate(points):
+        if abs(a) > 1e-9:
+            m.cuts.add(m.eta[i] >= 2 * a * m.q[i] - a * a)
