@@ -119,17 +119,8 @@ class SolverSession:
         raise SolverError(f"highs ended with {tc.name}")
 
     def _offer_start(self) -> None:
-        """Pass the model's values to HiGHS as a MIP start: synchronise the persistent
-        model first, so that no change between now and the run discards the start."""
-        self._solver.update()
-        highs = self._solver._solver_model
-        columns = self._solver._pyomo_var_to_solver_var_map
-        index, value = [], []
-        for v in self.model.component_data_objects(pyo.Var):
-            if id(v) in columns and v.value is not None:
-                index.append(columns[id(v)])
-                value.append(float(v.value))
-        highs.setSolution(len(index), np.array(index, dtype=np.int32), np.array(value))
+        """Hand the model's values to HiGHS as a MIP start at its next run."""
+        self._solver.start_from = self.model
 
     def _drop_stale_hessian(self) -> None:
         """Clear HiGHS's Hessian when the active objective is linear. pyomo's persistent
@@ -188,7 +179,27 @@ def _highs() -> Any:
     except ImportError as exc:  # pragma: no cover - depends on the pyomo version
         raise SolverError(f"pyomo has no HiGHS interface ({exc}); "
                           "pip install 'pyomo>=6.9'") from exc
-    solver = Highs()
+
+    class HighsWithStart(Highs):
+        """pyomo's persistent HiGHS that can pass a MIP start just before HiGHS runs:
+        a start set earlier is discarded by pyomo's own model update (its objective is
+        re-sent on every solve), as measured: no incumbent after 5 s with the start."""
+
+        start_from: pyo.ConcreteModel | None = None
+
+        def _solve(self) -> Any:
+            if self.start_from is not None:
+                columns = self._pyomo_var_to_solver_var_map
+                pairs = [(columns[id(v)], float(v.value))
+                         for v in self.start_from.component_data_objects(pyo.Var)
+                         if id(v) in columns and v.value is not None]
+                index = np.array([i for i, _ in pairs], dtype=np.int32)
+                value = np.array([x for _, x in pairs])
+                self._solver_model.setSolution(len(pairs), index, value)
+                self.start_from = None
+            return super()._solve()
+
+    solver = HighsWithStart()
     if not solver.available():
         raise SolverError("HiGHS is not installed: pip install highspy")
     return solver

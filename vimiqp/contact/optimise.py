@@ -213,7 +213,7 @@ def _outer_approximation(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSes
                                warm_start=best_values is not None)
         if not master.has_solution:
             break
-        if master.status == "optimal" and master.bound is not None:
+        if master.bound is not None:  # a master stopped by the clock still has a dual bound
             bound = master.bound if bound is None else max(bound, master.bound)
         add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
         value, values = _upper_bound(m, P, session, deadline, binaries)
