@@ -2,7 +2,8 @@
 
 This module deliberately shares no code with the planner (no vimiqp.geometry, no
 vimiqp.contact): a bug in the planner's geometry or contact model must not be able to pass
-here unseen. It uses numpy, shapely and its own few lines of planar geometry.
+here unseen. It uses numpy, shapely and its own few lines of planar geometry, kept in
+vimiqp.verify_geometry.
 
 Conventions: poses are (x, y, theta) of the body origin in the world frame (m, rad); a body
 point b is at (x, y) + R(theta) b. Velocities and accelerations are backward differences with
@@ -13,22 +14,22 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import shapely
 from shapely.geometry import Point, Polygon
 from shapely.geometry.base import BaseGeometry
 
+from vimiqp import verify_geometry as geo
 from vimiqp.planfile import Plan, Step
+from vimiqp.verify_geometry import PoseLike as PoseLike  # re-exported, as before the split
 
 if TYPE_CHECKING:  # only the type: no scenario or geometry code runs here
     from vimiqp.scenario import Scenario
 
 log = logging.getLogger(__name__)
-PoseLike = Sequence[float] | np.ndarray  # (x, y, theta), m and rad
 
 G = 9.81  # m/s^2, also the normalisation of traversal plans (which have no gravity)
 
@@ -103,7 +104,7 @@ def verify_plan(plan: Plan, scenario: Scenario | None = None) -> Verification:
         found = [(float(len(plan.steps)), f"status {plan.status}, {len(plan.steps)} steps")]
         checks.append(_worst("no steps for unsolved plan", 1, 0.0, found))
     else:
-        free = _free_space(plan)
+        free = geo.free_space(plan)
         checks += _endpoint_checks(plan)
         checks.append(_penetration_check(plan, free))
         checks += _finger_checks(plan, free)
@@ -122,95 +123,6 @@ def _worst(name: str, rule: int, threshold: float, found: Iterable[tuple[float, 
     return Check(name, rule, float(value), threshold, bool(value <= threshold), where)
 
 
-# --- own planar geometry -----------------------------------------------------------------
-
-def _rotation(theta: float) -> np.ndarray:
-    c, s = math.cos(theta), math.sin(theta)
-    return np.array([[c, -s], [s, c]])
-
-
-def _to_world(pose: PoseLike, body: Any) -> np.ndarray:
-    """Body-frame point(s) (m) to world, for a pose (x, y, theta)."""
-    return np.asarray(body, dtype=float) @ _rotation(pose[2]).T + np.array(pose[:2])
-
-
-def _to_body(pose: PoseLike, world: Any) -> np.ndarray:
-    return (np.asarray(world, dtype=float) - np.array(pose[:2])) @ _rotation(pose[2])
-
-
-def _outline(plan: Plan, pose: PoseLike) -> Polygon:
-    return Polygon(_to_world(pose, plan.object.vertices))
-
-
-def _cross(a: Any, b: Any) -> float:
-    """Exact 2-D cross product a_x b_y - a_y b_x."""
-    return float(a[0] * b[1] - a[1] * b[0])
-
-
-def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
-    ab = b - a
-    s = float(np.clip(np.dot(p - a, ab) / max(float(np.dot(ab, ab)), 1e-300), 0.0, 1.0))
-    return float(np.linalg.norm(p - (a + s * ab)))
-
-
-def _inward_normal(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Unit left normal of edge a->b: into a counter-clockwise polygon."""
-    d = b - a
-    return np.array([-d[1], d[0]]) / float(np.linalg.norm(d))
-
-
-def _cone_violation(force: Any, normal: np.ndarray, mu: float) -> float:
-    """How far (N) a force leaves the friction cone about a unit normal; 0 inside."""
-    f = np.asarray(force, dtype=float)
-    fn = float(np.dot(f, normal))
-    ft = abs(_cross(normal, f))
-    return max(0.0, ft - mu * fn, -fn)
-
-
-def _signed_distance(poly: Polygon, p: Any) -> float:
-    """Distance (m) from the polygon's outline, negative inside."""
-    q = Point(p)
-    return -poly.exterior.distance(q) if poly.contains(q) else poly.distance(q)
-
-
-def _wrap(angle: float) -> float:
-    return math.atan2(math.sin(angle), math.cos(angle))
-
-
-def _free_space(plan: Plan) -> BaseGeometry:
-    """Interior of the boundary minus the obstacles (prepared for repeated queries)."""
-    free: BaseGeometry = Polygon(plan.boundary)
-    if not free.is_valid:
-        free = free.buffer(0)
-    for obstacle in plan.obstacles:
-        free = free.difference(Polygon(obstacle).buffer(0))
-    shapely.prepare(free)
-    return free
-
-
-def _depth(shape: Polygon, free: BaseGeometry) -> float:
-    """How deep (m) the shape reaches outside the free space.
-
-    The deepest point of the outside part is found among its vertices (exact when the
-    penetrated wall is straight, the usual case) and a grid over it (deep overlaps).
-    """
-    outside = shape.difference(free)
-    if outside.is_empty or outside.area < 1e-14:
-        return 0.0
-    xmin, ymin, xmax, ymax = outside.bounds
-    xs, ys = np.meshgrid(np.linspace(xmin, xmax, 17), np.linspace(ymin, ymax, 17))
-    inside = shapely.contains_xy(outside, xs, ys)
-    grid = np.column_stack([xs[inside], ys[inside]])
-    candidates = np.vstack([shapely.get_coordinates(outside), grid])
-    return float(shapely.distance(free, shapely.points(candidates)).max())
-
-
-def _reach(plan: Plan, centre: Sequence[float] = (0.0, 0.0)) -> float:
-    """Largest distance (m) from a body-frame ``centre`` (default the origin) to a vertex."""
-    v = np.asarray(plan.object.vertices) - np.asarray(centre)
-    return float(np.linalg.norm(v, axis=1).max())
-
-
 # --- rule 1 ------------------------------------------------------------------------------
 
 def _endpoint_checks(plan: Plan) -> list[Check]:
@@ -222,7 +134,7 @@ def _endpoint_checks(plan: Plan) -> list[Check]:
     pairs = (("start vs step 0", plan.start, plan.steps[0].pose),
              (f"goal vs step {last}", plan.goal, plan.steps[-1].pose))
     position = [(math.hypot(a[0] - b[0], a[1] - b[1]), w) for w, a, b in pairs]
-    angle = [(abs(_wrap(a[2] - b[2])), w) for w, a, b in pairs]
+    angle = [(abs(geo.wrap(a[2] - b[2])), w) for w, a, b in pairs]
     return [_worst("endpoint position", 1, ENDPOINT_TOL, position),
             _worst("endpoint angle", 1, ENDPOINT_TOL, angle)]
 
@@ -231,10 +143,10 @@ def _endpoint_checks(plan: Plan) -> list[Check]:
 
 def _penetration_check(plan: Plan, free: BaseGeometry) -> Check:
     found: list[tuple[float, str]] = []
-    reach = _reach(plan)
+    reach = geo.reach(plan)
     poses = [np.asarray(s.pose, dtype=float) for s in plan.steps]
     for i, pose in enumerate(poses):
-        found.append((_depth(_outline(plan, pose), free), f"step {i}"))
+        found.append((geo.depth(geo.outline(plan, pose), free), f"step {i}"))
         if i == 0:
             continue
         delta = pose - poses[i - 1]
@@ -243,7 +155,7 @@ def _penetration_check(plan: Plan, free: BaseGeometry) -> Check:
         n = max(1, math.ceil(travel / SWEEP_STEP))
         for k in range(1, n):
             between = poses[i - 1] + delta * (k / n)
-            found.append((_depth(_outline(plan, between), free),
+            found.append((geo.depth(geo.outline(plan, between), free),
                           f"between steps {i - 1} and {i} (s={k / n:.2f})"))
     return _worst("penetration", 2, PENETRATION_TOL, found)
 
@@ -258,7 +170,7 @@ def _finger_checks(plan: Plan, free: BaseGeometry) -> list[Check]:
     count = len(plan.steps[0].fingers) if plan.steps else 0
     for i, step in enumerate(plan.steps):
         found["fingers per step"].append((float(abs(len(step.fingers) - count)), f"step {i}"))
-        world = _to_world(step.pose, plan.object.vertices)
+        world = geo.to_world(step.pose, plan.object.vertices)
         poly = Polygon(world)
         for c, finger in enumerate(step.fingers):
             for key, value in _finger_figures(plan, world, poly, free, finger):
@@ -266,7 +178,7 @@ def _finger_checks(plan: Plan, free: BaseGeometry) -> list[Check]:
     thresholds = {"finger on facet": FINGER_FACET_TOL, "finger cone": CONE_TOL,
                   "idle finger force": IDLE_FORCE_TOL,
                   "idle finger clearance": FINGER_CLEARANCE_TOL, "fingers per step": 0.0}
-    orientation = [(max(0.0, -_signed_area(plan.object.vertices)), "object.vertices")]
+    orientation = [(max(0.0, -geo.signed_area(plan.object.vertices)), "object.vertices")]
     return [_worst("object counter-clockwise", 3, 0.0, orientation)] + [
         _worst(key, 3, thresholds[key], items) for key, items in found.items()]
 
@@ -285,9 +197,9 @@ def _finger_figures(plan: Plan, world: np.ndarray, poly: Polygon, free: BaseGeom
     if not 0 <= finger.facet < n:
         return [("finger on facet", math.inf)]
     a, b = world[finger.facet], world[(finger.facet + 1) % n]
-    return [("finger on facet", _segment_distance(p, a, b)),
-            ("finger cone", _cone_violation(finger.force, _inward_normal(a, b),
-                                            plan.friction_finger))]
+    return [("finger on facet", geo.segment_distance(p, a, b)),
+            ("finger cone", geo.cone_violation(finger.force, geo.inward_normal(a, b),
+                                               plan.friction_finger))]
 
 
 def _sticking_check(plan: Plan) -> Check:
@@ -298,15 +210,9 @@ def _sticking_check(plan: Plan) -> Check:
         for c, (f0, f1) in enumerate(zip(prev.fingers, cur.fingers, strict=False)):
             if f0.facet is None or f0.facet != f1.facet:
                 continue
-            drift = _to_body(cur.pose, f1.position) - _to_body(prev.pose, f0.position)
+            drift = geo.to_body(cur.pose, f1.position) - geo.to_body(prev.pose, f0.position)
             found.append((float(np.linalg.norm(drift)), f"steps {i - 1}-{i}, finger {c}"))
     return _worst("finger sticking", 3, STICKING_TOL, found)
-
-
-def _signed_area(vertices: Sequence[Sequence[float]]) -> float:
-    v = np.asarray(vertices, dtype=float)
-    w = np.roll(v, -1, axis=0)
-    return 0.5 * float(np.sum(v[:, 0] * w[:, 1] - w[:, 0] * v[:, 1]))
 
 
 # --- rule 4 ------------------------------------------------------------------------------
@@ -317,7 +223,7 @@ def _environment_checks(plan: Plan, free: BaseGeometry) -> list[Check]:
         "environment normal direction": [], "environment cone": []}
     walls = free.boundary
     for i, step in enumerate(plan.steps):
-        poly = _outline(plan, step.pose)
+        poly = geo.outline(plan, step.pose)
         for j, contact in enumerate(step.environment_forces):
             where = f"step {i}, environment force {j}"
             q = Point(contact.point)
@@ -330,15 +236,15 @@ def _environment_checks(plan: Plan, free: BaseGeometry) -> list[Check]:
             n = np.asarray(contact.normal, dtype=float) / length
             p = np.asarray(contact.point, dtype=float)
             # slope of the signed distance along n: -1 straight into the object, +1 out of it
-            slope = (_signed_distance(poly, p + NORMAL_PROBE * n)
-                     - _signed_distance(poly, p - NORMAL_PROBE * n)) / (2 * NORMAL_PROBE)
+            slope = (geo.signed_distance(poly, p + NORMAL_PROBE * n)
+                     - geo.signed_distance(poly, p - NORMAL_PROBE * n)) / (2 * NORMAL_PROBE)
             # A vertex resting on a wall takes the wall's normal, which need not enter the
             # object's corner: then it is enough that the object lies on the normal's side.
             side = float(np.min((np.asarray(poly.exterior.coords) - p) @ n))
             found["environment normal direction"].append(
                 (0.0 if side >= -ENV_CONTACT_TOL else slope, where))
             found["environment cone"].append(
-                (_cone_violation(contact.force, n, plan.friction_environment), where))
+                (geo.cone_violation(contact.force, n, plan.friction_environment), where))
     thresholds = {"environment contact": ENV_CONTACT_TOL,
                   "environment normal length": NORMAL_LENGTH_TOL,
                   "environment normal direction": 0.0, "environment cone": CONE_TOL}
@@ -355,17 +261,17 @@ def _ground_checks(plan: Plan) -> list[Check]:
     opposing: list[tuple[float, str]] = []
     for i, step in enumerate(plan.steps):
         prev = plan.steps[max(i - 1, 0)]
-        poly = _outline(plan, step.pose)
+        poly = geo.outline(plan, step.pose)
         magnitudes = [float(np.linalg.norm(g.force)) for g in step.ground_forces]
         total.append((sum(magnitudes) - limit, f"step {i}"))
         for j, ground in enumerate(step.ground_forces):
             where = f"step {i}, ground force {j}"
-            on_object.append((max(0.0, _signed_distance(poly, ground.point)), where))
+            on_object.append((max(0.0, geo.signed_distance(poly, ground.point)), where))
             velocity = _point_velocity(prev, step, ground.point, plan.dt)
             speed = float(np.linalg.norm(velocity))
             if speed > MOVING_SPEED and magnitudes[j] > FORCE_ZERO:
                 f = np.asarray(ground.force)
-                opposing.append((math.atan2(abs(_cross(f, -velocity)),
+                opposing.append((math.atan2(abs(geo.cross(f, -velocity)),
                                             float(np.dot(f, -velocity))), where))
     return [_worst("ground force on object", 4, GROUND_POINT_TOL, on_object),
             _worst("ground force sum", 4, GROUND_SUM_RTOL * limit, total),
@@ -374,7 +280,7 @@ def _ground_checks(plan: Plan) -> list[Check]:
 
 def _point_velocity(prev: Step, step: Step, point: Any, dt: float) -> np.ndarray:
     """Backward-difference velocity (m/s) of the body point now at world ``point``."""
-    then = _to_world(prev.pose, _to_body(step.pose, point))
+    then = geo.to_world(prev.pose, geo.to_body(step.pose, point))
     return (np.asarray(point, dtype=float) - then) / dt
 
 
@@ -383,7 +289,7 @@ def _point_velocity(prev: Step, step: Step, point: Any, dt: float) -> np.ndarray
 def _balance_checks(plan: Plan) -> list[Check]:
     m, inertia, dt = plan.object.mass, plan.object.inertia, plan.dt
     steps = plan.steps
-    centre = np.array([_to_world(s.pose, plan.object.com) for s in steps]).reshape(-1, 2)
+    centre = np.array([geo.to_world(s.pose, plan.object.com) for s in steps]).reshape(-1, 2)
     theta = np.array([s.pose[2] for s in steps])
     # at rest before step 0: pad with two copies of the first state
     c = np.vstack([centre[:1], centre[:1], centre]) if steps else centre
@@ -391,13 +297,13 @@ def _balance_checks(plan: Plan) -> list[Check]:
     accel = (c[2:] - 2 * c[1:-1] + c[:-2]) / dt**2
     alpha = (th[2:] - 2 * th[1:-1] + th[:-2]) / dt**2
     gravity = np.asarray(plan.gravity)
-    torque_scale = m * G * _reach(plan, plan.object.com)  # N m
+    torque_scale = m * G * geo.reach(plan, plan.object.com)  # N m
     force: list[tuple[float, str]] = []
     torque: list[tuple[float, str]] = []
     for i, step in enumerate(steps):
         applied = _applied_forces(step)
         total = sum((f for _, f in applied), np.zeros(2))
-        moment = sum(_cross(p - centre[i], f) for p, f in applied)
+        moment = sum(geo.cross(p - centre[i], f) for p, f in applied)
         residual = m * accel[i] - total - m * gravity
         force.append((float(np.linalg.norm(residual)) / (m * G), f"step {i}"))
         torque.append((abs(inertia * alpha[i] - moment) / torque_scale, f"step {i}"))
@@ -420,45 +326,19 @@ def _applied_forces(step: Step) -> list[tuple[np.ndarray, np.ndarray]]:
 def _scenario_checks(plan: Plan, scenario: Scenario) -> list[Check]:
     env = scenario.environment
     obstacles = [math.inf] if len(plan.obstacles) != len(env.obstacles) else [
-        _polygon_gap(a, b) for a, b in zip(plan.obstacles, env.obstacles, strict=True)]
+        geo.polygon_gap(a, b) for a, b in zip(plan.obstacles, env.obstacles, strict=True)]
     found = [
         (0.0 if plan.plane == scenario.plane else math.inf, "plane"),
-        (_polygon_gap(plan.boundary, env.boundary), "environment.boundary"),
+        (geo.polygon_gap(plan.boundary, env.boundary), "environment.boundary"),
         (max(obstacles, default=0.0), "environment.obstacles"),
-        (_polygon_gap(plan.object.vertices, scenario.object.vertices), "object.vertices"),
+        (geo.polygon_gap(plan.object.vertices, scenario.object.vertices), "object.vertices"),
         (abs(plan.object.mass - scenario.object.mass), "object.mass"),
-        (_pose_gap(plan.start, scenario.start.as_tuple()), "start"),
-        (_pose_gap(plan.goal, scenario.goal.as_tuple()), "goal"),
+        (geo.pose_gap(plan.start, scenario.start.as_tuple()), "start"),
+        (geo.pose_gap(plan.goal, scenario.goal.as_tuple()), "goal"),
     ]
-    com, inertia = _uniform_mass_properties(plan.object.vertices, plan.object.mass)
+    com, inertia = geo.uniform_mass_properties(plan.object.vertices, plan.object.mass)
     mass_properties = [
         (float(np.linalg.norm(np.asarray(plan.object.com) - com)), "object.com"),
         (abs(plan.object.inertia - inertia) / inertia, "object.inertia (relative)")]
     return [_worst("matches scenario", 0, SCENARIO_TOL, found),
             _worst("uniform-density mass properties", 0, MASS_PROPERTY_TOL, mass_properties)]
-
-
-def _polygon_gap(a: Sequence[Sequence[float]], b: Sequence[Sequence[float]]) -> float:
-    """Largest coordinate difference (m) of two vertex lists, best over cyclic shifts."""
-    pa, pb = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    if pa.shape != pb.shape:
-        return math.inf
-    return min(float(np.abs(pa - np.roll(pb, k, axis=0)).max()) for k in range(len(pb)))
-
-
-def _pose_gap(a: Sequence[float], b: Sequence[float]) -> float:
-    return max(abs(a[0] - b[0]), abs(a[1] - b[1]), abs(_wrap(a[2] - b[2])))
-
-
-def _uniform_mass_properties(vertices: Sequence[Sequence[float]],
-                             mass: float) -> tuple[np.ndarray, float]:
-    """Centroid (m, body frame) and inertia about it (kg m^2) of a uniform polygon."""
-    v = np.asarray(vertices, dtype=float)
-    w = np.roll(v, -1, axis=0)
-    cross = v[:, 0] * w[:, 1] - w[:, 0] * v[:, 1]
-    area = 0.5 * cross.sum()
-    com = np.array([((v[:, 0] + w[:, 0]) * cross).sum(), ((v[:, 1] + w[:, 1]) * cross).sum()])
-    com /= 6 * area
-    second = (cross * (v[:, 0] ** 2 + v[:, 0] * w[:, 0] + w[:, 0] ** 2
-                       + v[:, 1] ** 2 + v[:, 1] * w[:, 1] + w[:, 1] ** 2)).sum() / 12
-    return com, mass / area * second - mass * float(com @ com)

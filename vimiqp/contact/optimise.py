@@ -102,25 +102,28 @@ def _rank(result: CtoResult) -> tuple[bool, bool, float]:
     return result.status != "feasible", not result.polished, objective
 
 
+@dataclass(frozen=True)
+class _Built:
+    """When a call's model was built (perf_counter s), how long that took, its size."""
+
+    start: float
+    build_time: float
+    size: dict[str, int]
+
+    def solve_time(self) -> float:
+        return time.perf_counter() - self.start - self.build_time
+
+
 def _solve_once(problem: CtoProblem, deadline: float, solver: str,
                 linearise: bool, grasps: tuple[Grasp, ...] = ()) -> CtoResult:
     start = time.perf_counter()
     m = build_model(problem)
-    build_time = time.perf_counter() - start
-    size = model_size(m)
+    built = _Built(start, time.perf_counter() - start, model_size(m))
     session = SolverSession(m, solver)
-    for grasp in grasps if not problem.with_cost else ():
-        if time.perf_counter() >= deadline:
-            break
-        envelope = _try_grasp(m, problem, session, deadline, grasp)
-        if envelope is not None:
-            log.debug("constant grasp %s solved and polished", grasp.facets)
-            sol = decode(m, problem)
-            force_res, torque_res = residuals(problem, sol)
-            return CtoResult("feasible", sol, 0.0, 0.0, 0.0, build_time=build_time, size=size,
-                             solve_time=time.perf_counter() - start - build_time,
-                             envelope_torque_residual=envelope, torque_residual=torque_res,
-                             force_residual=force_res, polished=True, grasp=grasp.facets)
+    if not problem.with_cost:
+        held = _solve_by_grasp(m, problem, session, deadline, grasps, built)
+        if held is not None:
+            return held
     if problem.with_cost:
         # A share of the time is kept for the polish: a cost call that runs out of time
         # should still return exact torques, so it then polishes by sequential LP too
@@ -131,22 +134,40 @@ def _solve_once(problem: CtoProblem, deadline: float, solver: str,
     else:
         outcome = session.solve(deadline - time.perf_counter(), rel_gap=1.0)
         bound = 0.0 if outcome.has_solution else None
-    solve_time = time.perf_counter() - start - build_time
-    base = dict(build_time=build_time, size=size)
     if not outcome.has_solution:
         status: CtoStatus = "infeasible" if outcome.status == "infeasible" else "time_limit"
-        return CtoResult(status, None, solve_time=solve_time, **base)  # type: ignore[arg-type]
+        return CtoResult(status, None, solve_time=built.solve_time(),
+                         build_time=built.build_time, size=built.size)
     envelope = residuals(problem, decode(m, problem))[1]
     polished = problem.options.exact_polish and polish(m, problem, session, deadline,
                                                        linearise)
-    sol = decode(m, problem)
-    force_res, torque_res = residuals(problem, sol)
     objective = cost_value(m, problem) if problem.with_cost else 0.0
-    gap = _relative_gap(objective, bound)
-    return CtoResult("feasible", sol, objective, bound, gap,
-                     solve_time=time.perf_counter() - start - build_time,
-                     envelope_torque_residual=envelope, torque_residual=torque_res,
-                     force_residual=force_res, polished=polished, **base)  # type: ignore[arg-type]
+    return _result(m, problem, built, envelope, polished, objective, bound)
+
+
+def _solve_by_grasp(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+                    deadline: float, grasps: tuple[Grasp, ...], built: _Built
+                    ) -> CtoResult | None:
+    """The first of ``grasps`` that solves and polishes, as the call's result."""
+    for grasp in grasps:
+        if time.perf_counter() >= deadline:
+            break
+        envelope = _try_grasp(m, P, session, deadline, grasp)
+        if envelope is not None:
+            log.debug("constant grasp %s solved and polished", grasp.facets)
+            return replace(_result(m, P, built, envelope, True, 0.0, 0.0), grasp=grasp.facets)
+    return None
+
+
+def _result(m: pyo.ConcreteModel, P: CtoProblem, built: _Built, envelope: float,  # noqa: N803
+            polished: bool, objective: float, bound: float | None) -> CtoResult:
+    """A feasible result from the solution loaded in ``m``, with its exact residuals."""
+    sol = decode(m, P)
+    force_res, torque_res = residuals(P, sol)
+    return CtoResult("feasible", sol, objective, bound, _relative_gap(objective, bound),
+                     build_time=built.build_time, solve_time=built.solve_time(),
+                     size=built.size, envelope_torque_residual=envelope,
+                     torque_residual=torque_res, force_residual=force_res, polished=polished)
 
 
 def _try_grasp(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803

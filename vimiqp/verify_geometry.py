@@ -1,0 +1,160 @@
+"""The verifier's own planar geometry: rigid-body transforms, distances, cones and polygons.
+
+Pure helpers for vimiqp.verify, kept in the verifier's own code on purpose: like verify.py it
+imports no vimiqp.geometry or vimiqp.contact, so a planner geometry bug cannot hide a plan
+error. It uses only numpy, shapely and the plan's own data.
+
+Units are SI: lengths in m, angles in rad, forces in N, masses in kg. Poses are
+(x, y, theta) of the body origin in the world frame (m, rad). A body-frame point b is at
+(x, y) + R(theta) b in the world. Polygons are vertex lists, counter-clockwise for the object.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import shapely
+from shapely.geometry import Point, Polygon
+from shapely.geometry.base import BaseGeometry
+
+from vimiqp.planfile import Plan
+
+PoseLike = Sequence[float] | np.ndarray  # (x, y, theta), m and rad
+
+
+# --- frames and poses --------------------------------------------------------------------
+
+def rotation(theta: float) -> np.ndarray:
+    """2x2 rotation matrix R(theta), counter-clockwise by ``theta`` (rad)."""
+    c, s = math.cos(theta), math.sin(theta)
+    return np.array([[c, -s], [s, c]])
+
+
+def to_world(pose: PoseLike, body: Any) -> np.ndarray:
+    """Body-frame point(s) (m) to world, for a pose (x, y, theta)."""
+    return np.asarray(body, dtype=float) @ rotation(pose[2]).T + np.array(pose[:2])
+
+
+def to_body(pose: PoseLike, world: Any) -> np.ndarray:
+    """World point(s) (m) to the body frame of a pose (x, y, theta); inverse of to_world."""
+    return (np.asarray(world, dtype=float) - np.array(pose[:2])) @ rotation(pose[2])
+
+
+def outline(plan: Plan, pose: PoseLike) -> Polygon:
+    """The plan's object as a world-frame polygon at ``pose``."""
+    return Polygon(to_world(pose, plan.object.vertices))
+
+
+def wrap(angle: float) -> float:
+    """An angle (rad) wrapped into [-pi, pi]."""
+    return math.atan2(math.sin(angle), math.cos(angle))
+
+
+def reach(plan: Plan, centre: Sequence[float] = (0.0, 0.0)) -> float:
+    """Largest distance (m) from a body-frame ``centre`` (default the origin) to a vertex."""
+    v = np.asarray(plan.object.vertices) - np.asarray(centre)
+    return float(np.linalg.norm(v, axis=1).max())
+
+
+# --- vectors, segments and friction cones ------------------------------------------------
+
+def cross(a: Any, b: Any) -> float:
+    """Exact 2-D cross product a_x b_y - a_y b_x."""
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
+def segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    """Distance (m) from point ``p`` to the segment a-b."""
+    ab = b - a
+    s = float(np.clip(np.dot(p - a, ab) / max(float(np.dot(ab, ab)), 1e-300), 0.0, 1.0))
+    return float(np.linalg.norm(p - (a + s * ab)))
+
+
+def inward_normal(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Unit left normal of edge a->b: into a counter-clockwise polygon."""
+    d = b - a
+    return np.array([-d[1], d[0]]) / float(np.linalg.norm(d))
+
+
+def cone_violation(force: Any, normal: np.ndarray, mu: float) -> float:
+    """How far (N) a force leaves the friction cone about a unit normal; 0 inside."""
+    f = np.asarray(force, dtype=float)
+    fn = float(np.dot(f, normal))
+    ft = abs(cross(normal, f))
+    return max(0.0, ft - mu * fn, -fn)
+
+
+# --- regions: the object and the free space ----------------------------------------------
+
+def signed_distance(poly: Polygon, p: Any) -> float:
+    """Distance (m) from the polygon's outline, negative inside."""
+    q = Point(p)
+    return -poly.exterior.distance(q) if poly.contains(q) else poly.distance(q)
+
+
+def free_space(plan: Plan) -> BaseGeometry:
+    """Interior of the boundary minus the obstacles (prepared for repeated queries)."""
+    free: BaseGeometry = Polygon(plan.boundary)
+    if not free.is_valid:
+        free = free.buffer(0)
+    for obstacle in plan.obstacles:
+        free = free.difference(Polygon(obstacle).buffer(0))
+    shapely.prepare(free)
+    return free
+
+
+def depth(shape: Polygon, free: BaseGeometry) -> float:
+    """How deep (m) the shape reaches outside the free space.
+
+    The deepest point of the outside part is found among its vertices (exact when the
+    penetrated wall is straight, the usual case) and a grid over it (deep overlaps).
+    """
+    outside = shape.difference(free)
+    if outside.is_empty or outside.area < 1e-14:
+        return 0.0
+    xmin, ymin, xmax, ymax = outside.bounds
+    xs, ys = np.meshgrid(np.linspace(xmin, xmax, 17), np.linspace(ymin, ymax, 17))
+    inside = shapely.contains_xy(outside, xs, ys)
+    grid = np.column_stack([xs[inside], ys[inside]])
+    candidates = np.vstack([shapely.get_coordinates(outside), grid])
+    return float(shapely.distance(free, shapely.points(candidates)).max())
+
+
+# --- vertex lists ------------------------------------------------------------------------
+
+def signed_area(vertices: Sequence[Sequence[float]]) -> float:
+    """Shoelace area (m^2) of a vertex list: positive when counter-clockwise."""
+    v = np.asarray(vertices, dtype=float)
+    w = np.roll(v, -1, axis=0)
+    return 0.5 * float(np.sum(v[:, 0] * w[:, 1] - w[:, 0] * v[:, 1]))
+
+
+def polygon_gap(a: Sequence[Sequence[float]], b: Sequence[Sequence[float]]) -> float:
+    """Largest coordinate difference (m) of two vertex lists, best over cyclic shifts."""
+    pa, pb = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if pa.shape != pb.shape:
+        return math.inf
+    return min(float(np.abs(pa - np.roll(pb, k, axis=0)).max()) for k in range(len(pb)))
+
+
+def pose_gap(a: Sequence[float], b: Sequence[float]) -> float:
+    """Largest difference of two poses: |dx|, |dy| (m) or the wrapped |dtheta| (rad)."""
+    return max(abs(a[0] - b[0]), abs(a[1] - b[1]), abs(wrap(a[2] - b[2])))
+
+
+def uniform_mass_properties(vertices: Sequence[Sequence[float]],
+                            mass: float) -> tuple[np.ndarray, float]:
+    """Centroid (m, body frame) and inertia about it (kg m^2) of a uniform polygon."""
+    v = np.asarray(vertices, dtype=float)
+    w = np.roll(v, -1, axis=0)
+    edge_cross = v[:, 0] * w[:, 1] - w[:, 0] * v[:, 1]
+    area = 0.5 * edge_cross.sum()
+    com = np.array([((v[:, 0] + w[:, 0]) * edge_cross).sum(),
+                    ((v[:, 1] + w[:, 1]) * edge_cross).sum()])
+    com /= 6 * area
+    second = (edge_cross * (v[:, 0] ** 2 + v[:, 0] * w[:, 0] + w[:, 0] ** 2
+                            + v[:, 1] ** 2 + v[:, 1] * w[:, 1] + w[:, 1] ** 2)).sum() / 12
+    return com, mass / area * second - mass * float(com @ com)
