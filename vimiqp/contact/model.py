@@ -335,6 +335,7 @@ def add_cost(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
     m.eta = pyo.Var(m.Q, domain=pyo.NonNegativeReals)
     m.q_def = pyo.Constraint(m.Q, rule=lambda m, i: m.q[i] == terms[i][1])
     m.q_weight = {i: terms[i][0] for i in range(len(terms))}
+    m.q_indicator = {i: terms[i][2] for i in range(len(terms))}
     m.cuts = pyo.ConstraintList()
     margin = o.weight_margin * sum(m.beta[c, t] for c in m.C for t in m.S)
     m.objective = pyo.Objective(expr=sum(m.q_weight[i] * m.eta[i] for i in m.Q) - margin)
@@ -354,21 +355,29 @@ def _tighten_margin(m: pyo.ConcreteModel, c: int, t: int, mu: float, beta_max: f
             m.margin.add(m.beta[c, t] <= scale * slack + beta_max * (1 - m.T[c, f, t]))
 
 
-def _square_terms(m: pyo.ConcreteModel, P: CtoProblem) -> list[tuple[float, object]]:  # noqa: N803
-    """(weight, linear expression) pairs whose weighted squares make up J."""
+def _square_terms(m: pyo.ConcreteModel, P: CtoProblem  # noqa: N803
+                  ) -> list[tuple[float, object, object]]:
+    """(weight, linear expression, indicator) triples whose weighted squares make up J.
+
+    A finger's squared force is written per facet, fn^2 + ft^2 of each facet's own
+    components: the same number for every integer schedule (one facet carries the
+    force, and n, t are orthonormal), but in the relaxation a finger half on two facets
+    no longer pushes on both for free, and the facet's binary is the indicator of a
+    perspective cut (the term is zero when the facet is not touched)."""
     o = P.options
-    terms: list[tuple[float, object]] = []
+    terms: list[tuple[float, object, object]] = []
     for c in m.C:
         for t in m.S:
-            terms.append((o.weight_force, m.lx[c, t]))
-            terms.append((o.weight_force, m.ly[c, t]))
+            for f in m.F:
+                terms.append((o.weight_force, m.fn[c, f, t], m.T[c, f, t]))
+                terms.append((o.weight_force, m.ft[c, f, t], m.T[c, f, t]))
             back = [_position(m, P, c, t - k) for k in (1, 2)]
             if any(b is None for b in back):
                 continue
             for axis in (0, 1):
                 acc = (_position(m, P, c, t)[axis] - 2 * back[0][axis]
                        + back[1][axis]) / P.dt**2
-                terms.append((o.weight_acceleration, acc))
+                terms.append((o.weight_acceleration, acc, None))
     return terms
 
 

@@ -80,17 +80,15 @@ def solve_cto(problem: CtoProblem, time_limit: float, solver: str = "highs") -> 
         and len(problem.steps) >= o.grasp_min_steps else ()
     if o.exact_polish and o.mccormick_segments > o.coarse_segments:
         coarse = replace(problem, options=o.with_overrides(mccormick_segments=o.coarse_segments))
-        # A cost solve must not settle for a linearised (far from optimal) polish here.
-        result = _solve_once(coarse, deadline, solver, linearise=not problem.with_cost,
-                             grasps=grasps)
+        result = _solve_once(coarse, deadline, solver, grasps)
         if result.status == "infeasible" or result.polished:
             return result
         if time.perf_counter() >= deadline:
             return result if result.status == "feasible" else replace(result, status="time_limit")
         grasps = ()  # every one was tried on the relaxation
-        fine = _solve_once(problem, deadline, solver, linearise=True, grasps=grasps)
+        fine = _solve_once(problem, deadline, solver, grasps)
         return min((result, fine), key=_rank) if problem.with_cost else fine
-    return _solve_once(problem, deadline, solver, linearise=True, grasps=grasps)
+    return _solve_once(problem, deadline, solver, grasps)
 
 
 def _rank(result: CtoResult) -> tuple[bool, bool, float]:
@@ -115,7 +113,7 @@ class _Built:
 
 
 def _solve_once(problem: CtoProblem, deadline: float, solver: str,
-                linearise: bool, grasps: tuple[Grasp, ...] = ()) -> CtoResult:
+                grasps: tuple[Grasp, ...] = ()) -> CtoResult:
     start = time.perf_counter()
     m = build_model(problem)
     built = _Built(start, time.perf_counter() - start, model_size(m))
@@ -126,21 +124,25 @@ def _solve_once(problem: CtoProblem, deadline: float, solver: str,
             return held
     if problem.with_cost:
         # A share of the time is kept for the polish: a cost call that runs out of time
-        # should still return exact torques, so it then polishes by sequential LP too
-        # (no time is left for the finer envelope that the direct polish would wait for).
+        # should still return exact torques.
         oa_deadline = deadline - POLISH_SHARE * (deadline - time.perf_counter())
-        outcome, bound = _outer_approximation(m, problem, session, oa_deadline, grasps)
-        linearise = linearise or time.perf_counter() >= oa_deadline
+        outcome, bound, pool = _outer_approximation(m, problem, session, oa_deadline, grasps)
     else:
         outcome = session.solve(deadline - time.perf_counter(), rel_gap=1.0)
-        bound = 0.0 if outcome.has_solution else None
+        bound, pool = (0.0 if outcome.has_solution else None), []
     if not outcome.has_solution:
         status: CtoStatus = "infeasible" if outcome.status == "infeasible" else "time_limit"
         return CtoResult(status, None, solve_time=built.solve_time(),
                          build_time=built.build_time, size=built.size)
     envelope = residuals(problem, decode(m, problem))[1]
-    polished = problem.options.exact_polish and polish(m, problem, session, deadline,
-                                                       linearise)
+    polished = problem.options.exact_polish and polish(m, problem, session, deadline)
+    for _, values in pool[1:] if problem.options.exact_polish else ():
+        # The cheapest schedule may admit no exact torques (one finger handing the weight
+        # to the other, which only the envelope allows); the next cheapest may.
+        if polished or time.perf_counter() >= deadline:
+            break
+        restore_values(m, values)
+        polished = polish(m, problem, session, deadline)
     objective = cost_value(m, problem) if problem.with_cost else 0.0
     return _result(m, problem, built, envelope, polished, objective, bound)
 
@@ -205,58 +207,64 @@ def _relative_gap(objective: float | None, bound: float | None) -> float | None:
     return max(objective - bound, 0.0) / max(abs(objective), 1e-6)
 
 
+Snapshot = dict[int, float | None]
+Pool = list[tuple[float, Snapshot]]  # (true J, solution) of schedules with a QP solution
+
+
 def _outer_approximation(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
                          deadline: float, grasps: tuple[Grasp, ...] = ()
-                         ) -> tuple[SolveOutcome, float | None]:
-    """Convex MIQP by outer approximation; returns the best outcome and the lower bound.
+                         ) -> tuple[SolveOutcome, float | None, Pool]:
+    """Convex MIQP by outer approximation: the best outcome, the lower bound, and every
+    upper-bound solution found, cheapest first (the best is left loaded in the model).
 
-    A feasibility MILP first gives a schedule whose QP is the first upper bound and whose
-    point seeds the cuts, so the first master is already tight (and an infeasible call is
-    proved at the price of a feasibility solve). The best (upper-bound) solution is left
-    loaded in the model."""
+    The constant grasps' QPs, or a feasibility MILP's, give the first upper bounds and
+    cut points, so the first master is already tight (and an infeasible call is proved
+    at the price of a feasibility solve); each master starts from the best so far."""
     scale = np.array([1.0 if m.q_weight[i] == P.options.weight_force else 10.0 for i in m.Q])
     for sign in (-1.0, 1.0):
         add_cuts(m, sign * scale)
     binaries = free_binaries(m)
-    best_value, best_values = _best_grasp(m, P, session, deadline, grasps, binaries)
-    if best_values is None:
+    pool = _grasp_pool(m, P, session, deadline, grasps, binaries)
+    if not pool:
         first = _feasible_schedule(m, session, deadline)
         if not first.has_solution:
-            return first, None
-        best_value, best_values = _upper_bound(m, P, session, deadline, binaries)
-    else:
-        restore_values(m, best_values)
+            return first, None, []
+        _add_to_pool(pool, *_upper_bound(m, P, session, deadline, binaries))
     bound = None
     for _ in range(P.options.oa_iterations):
-        if time.perf_counter() >= deadline:
+        if not pool or time.perf_counter() >= deadline:
             break
+        restore_values(m, pool[0][1])
         master = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-5,
-                               warm_start=best_values is not None)
+                               warm_start=True)
         if not master.has_solution:
             break
         if master.bound is not None:  # a master stopped by the clock still has a dual bound
             bound = master.bound if bound is None else max(bound, master.bound)
         add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
-        value, values = _upper_bound(m, P, session, deadline, binaries)
-        if value < best_value:
-            best_value, best_values = value, values
-        gap = _relative_gap(best_value, bound) if np.isfinite(best_value) else None
+        _add_to_pool(pool, *_upper_bound(m, P, session, deadline, binaries))
+        gap = _relative_gap(pool[0][0], bound) if pool else None
         log.debug("outer approximation: master %s in %.2f s, bound %s, best %s, gap %s",
-                  master.status, master.seconds, bound, best_value, gap)
+                  master.status, master.seconds, bound, pool[0][0] if pool else None, gap)
         if gap is not None and gap <= P.options.mip_gap:
             break
-    if best_values is None:
-        return SolveOutcome("time_limit", None, None, 0.0), None
-    restore_values(m, best_values)
-    return SolveOutcome("feasible", best_value, bound, 0.0), bound
+    if not pool:
+        return SolveOutcome("time_limit", None, None, 0.0), None, []
+    restore_values(m, pool[0][1])
+    return SolveOutcome("feasible", pool[0][0], bound, 0.0), bound, pool
 
 
-def _best_grasp(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
-                deadline: float, grasps: tuple[Grasp, ...], binaries: list[pyo.Var]
-                ) -> tuple[float, dict[int, float | None] | None]:
-    """The cheapest J over the constant grasps that have a schedule, and its solution
-    (inf, None if none has): upper bounds, and cuts, before the first master."""
-    best_value, best_values = np.inf, None
+def _add_to_pool(pool: Pool, value: float, values: Snapshot | None) -> None:
+    if values is not None:
+        pool.append((value, values))
+        pool.sort(key=lambda entry: entry[0])
+
+
+def _grasp_pool(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+                deadline: float, grasps: tuple[Grasp, ...], binaries: list[pyo.Var]) -> Pool:
+    """The QP solutions of the constant grasps that have a schedule, cheapest first:
+    upper bounds, and cuts, before the first master."""
+    pool: Pool = []
     for k, grasp in enumerate(grasps):
         now = time.perf_counter()
         if now >= deadline:
@@ -272,9 +280,8 @@ def _best_grasp(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # 
         finally:
             unfix(pinned, integral=False)
         log.debug("grasp %s: J %.6g", grasp.facets, value)
-        if value < best_value:
-            best_value, best_values = value, values
-    return best_value, best_values
+        _add_to_pool(pool, value, values)
+    return pool
 
 
 def _feasible_schedule(m: pyo.ConcreteModel, session: SolverSession, deadline: float

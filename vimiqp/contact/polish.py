@@ -58,7 +58,7 @@ def unfix(saved: Pinned, integral: bool) -> None:
 
 
 def polish(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
-            deadline: float, linearise: bool = True) -> bool:
+            deadline: float) -> bool:
     """Replace the envelope by the exact product w = s * g, keeping the contact schedule.
 
     With the binaries fixed the only non-convexity left is s * g. First the contact
@@ -67,19 +67,19 @@ def polish(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa:
     product linearised at the current point within a trust radius of s that halves each
     round, each LP minimising the linearisation's violation and followed by the exact
     LP with the new contact points fixed; once that is feasible the solution is exact.
-    With the cost, a last QP optimises J with s fixed."""
+    With the cost, a descent on J over the contact points follows (``_descend_cost``)."""
     binaries = free_binaries(m)
     pinned = fix(binaries, integral=True)
     m.env.deactivate()  # the exact product replaces the envelope: s may leave its piece
     try:
-        return _polish_fixed(m, P, session, deadline, linearise)
+        return _polish_fixed(m, P, session, deadline)
     finally:
         m.env.activate()
         unfix(pinned, integral=True)
 
 
 def _polish_fixed(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
-                  deadline: float, linearise: bool) -> bool:
+                  deadline: float) -> bool:
     """The polish with the contact schedule fixed (see ``polish``)."""
     if P.with_cost:
         set_quadratic_objective(m, P)
@@ -88,7 +88,7 @@ def _polish_fixed(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  
         restore_linear_objective(m)
     if direct and P.with_cost:
         _descend_cost(m, P, session, deadline)
-    if direct or not linearise:  # direct: the envelope's contact points admit exact torques
+    if direct:  # the envelope's contact points (or normal forces) admit exact torques
         return direct
     _add_slacks(m, cost_weight=0.0, penalty=1.0)
     ok, radius = False, 0.5
@@ -298,7 +298,9 @@ def _cutting_planes(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,
 
 
 def add_cuts(m: pyo.ConcreteModel, points: np.ndarray) -> None:
-    """Tangent cuts eta_i >= 2 a x_i - a^2 of the squares at the points a."""
+    """Tangent cuts eta_i >= 2 a x_i - a^2 z_i of the squares at the points a: z_i is
+    the term's indicator (perspective cut, valid because x_i = 0 when z_i = 0), else 1."""
     for i, a in enumerate(points):
         if abs(a) > 1e-9:
-            m.cuts.add(m.eta[i] >= 2 * a * m.q[i] - a * a)
+            z = m.q_indicator[i]
+            m.cuts.add(m.eta[i] >= 2 * a * m.q[i] - a * a * (1 if z is None else z))
