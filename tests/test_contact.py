@@ -211,8 +211,8 @@ def _cost_of(P: CtoProblem, sol: ContactSolution) -> float:  # noqa: N803
 
 def test_final_cost_solve_is_optimal_and_no_worse_than_feasibility() -> None:
     """A 20-step lift: proven within the 1e-3 gap (the best is both fingers under the
-    square, sharing its weight; measured 11 s). The 20-step carry of the peg is not
-    proven yet, see docs/performance.md."""
+    square, sharing its weight; measured 5 s). The 20-step carry of the peg is not
+    proven yet (gap 0.11), see docs/performance.md."""
     poses = _lift(20, dy=0.01)
     P0, feasible = _solve(_scenario(), poses)
     P, best = _solve(_scenario(), poses, with_cost=True)
@@ -221,6 +221,19 @@ def test_final_cost_solve_is_optimal_and_no_worse_than_feasibility() -> None:
     assert best.gap is not None and best.gap <= 1e-3
     assert best.objective == pytest.approx(_cost_of(P, best.solution), abs=1e-6)
     assert best.objective <= _cost_of(P0, feasible.solution) + 1e-6
+    _assert_balanced(P, best.solution)
+
+
+def test_final_cost_of_a_20_step_pivot_is_proven() -> None:
+    """The pivot against the floor: floor forces, friction and regrasps all trade against
+    the fingers' forces. Proven within the 1e-3 gap (measured 29 s; limit 120 s so that a
+    slower machine does not turn the deterministic search into a time-out)."""
+    P = build_problem(_scenario(), _pivot(20, 30.0), PlannerOptions(), with_cost=True)
+    best = solve_cto(P, 120.0)
+    assert best.status == "feasible" and best.solution is not None and best.polished
+    assert best.gap is not None and best.gap <= 1e-3
+    assert best.lower_bound is not None and best.lower_bound <= best.objective
+    assert best.objective == pytest.approx(_cost_of(P, best.solution), abs=1e-6)
     _assert_balanced(P, best.solution)
 
 
