@@ -13,23 +13,17 @@ import os
 from pathlib import Path
 
 from click.testing import CliRunner
+from scene_text import square_in_box
 
 from vimiqp.batch import BatchJob, BatchRow, exit_status, plan_job, run_batch, write_summary
 from vimiqp.cli.main import cli
 
-REST = """\
-name: {name}
-plane: sagittal
-object:
-  vertices: [[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]
-environment:
-  boundary: [[-1, 0], [1, 0], [1, 1], [-1, 1]]
-start: [0, 0.1, 0]
-goal: [0, 0.1, 0]
-planner:
-  time_limit: 30
-"""
-BROKEN = REST.format(name="broken").replace("environment:", "enviroment:")
+
+def _rest(name: str) -> str:
+    return square_in_box(name) + "planner:\n  time_limit: 30\n"
+
+
+BROKEN = _rest("broken").replace("environment:", "enviroment:")
 
 
 def _write(folder: Path, name: str, text: str) -> str:
@@ -50,9 +44,9 @@ def test_broken_file_does_not_stop_the_batch(tmp_path: Path) -> None:
     """A square resting on the floor is solved and verified beside a file with a typo
     and a second file of the same name (it would overwrite OUT/rest/); the summary names
     the bad key; exit 1 because not everything was solved."""
-    files = [_write(tmp_path, "rest", REST.format(name="rest")),
+    files = [_write(tmp_path, "rest", _rest("rest")),
              _write(tmp_path, "broken", BROKEN),
-             _write(tmp_path, "again", REST.format(name="rest"))]
+             _write(tmp_path, "again", _rest("rest"))]
     out = tmp_path / "out"
     result = CliRunner().invoke(cli, ["batch", *files, "--jobs", "2", "--out", str(out),
                                       "--no-render"])
@@ -75,8 +69,8 @@ def test_broken_file_does_not_stop_the_batch(tmp_path: Path) -> None:
 def test_crashed_worker_is_an_error_row_and_others_finish(tmp_path: Path) -> None:
     """A worker that dies takes its own scenario down, retried once alone; the pool's
     other jobs are re-run and solved."""
-    files = [_write(tmp_path, "crash", REST.format(name="crash")),
-             _write(tmp_path, "rest", REST.format(name="rest"))]
+    files = [_write(tmp_path, "crash", _rest("crash")),
+             _write(tmp_path, "rest", _rest("rest"))]
     jobs = [BatchJob(file=f, out=str(tmp_path / "out"), render=False) for f in files]
     rows = run_batch(jobs, 2, work=crash_on_request)
     assert [r.status for r in rows] == ["error", "solved"]
@@ -85,7 +79,7 @@ def test_crashed_worker_is_an_error_row_and_others_finish(tmp_path: Path) -> Non
 
 
 def test_missing_solver_is_an_error_row_naming_it(tmp_path: Path) -> None:
-    path = _write(tmp_path, "move", REST.format(name="move").replace(
+    path = _write(tmp_path, "move", _rest("move").replace(
         "goal: [0, 0.1, 0]", "goal: [0.2, 0.1, 0]"))
     row = plan_job(BatchJob(file=path, out=str(tmp_path), solver="nosuchsolver",
                             render=False))

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from scene_text import square_in_box
 from shapely.geometry import box as _box
 
 from vimiqp.errors import ScenarioError
@@ -20,16 +21,7 @@ from vimiqp.scenario_checks import parse_scenario
 BAD = Path(__file__).parent / "data" / "bad"
 SHIPPED = {"block-pivot", "corridor", "peg", "t-unpeg", "unpeg", "unpeg-traversal"}
 
-TINY = """\
-name: tiny
-plane: sagittal
-object:
-  vertices: [[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]
-environment:
-  boundary: [[-1, 0], [1, 0], [1, 1], [-1, 1]]
-start: [0, 0.1, 0]
-goal: [0.5, 0.1, 90]
-"""
+TINY = square_in_box("tiny", goal="[0.5, 0.1, 90]")
 
 
 def shipped(name: str) -> Scenario:
