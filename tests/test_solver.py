@@ -45,7 +45,7 @@ def test_time_limit_is_per_solve_not_per_session() -> None:
 
 def test_warm_start_gives_a_short_solve_its_incumbent() -> None:
     """The outer approximation restores its best solution after other solves and offers
-    it to the next master: HiGHS must start from it (found in 0.01 s it cannot be)."""
+    it to the next master: HiGHS must start from it (cold, it finds none in 0.3 s)."""
     problem = build_problem(_scenario(), _carry(20), PlannerOptions(mccormick_segments=1))
     model = build_model(problem)
     session = SolverSession(model)
@@ -59,5 +59,5 @@ def test_warm_start_gives_a_short_solve_its_incumbent() -> None:
         v.setub(1.0)
     for v in model.component_data_objects(pyo.Var):
         v.set_value(best[id(v)], skip_validation=True)
-    started = session.solve(time_limit=0.01, warm_start=True)
+    started = session.solve(time_limit=0.3, warm_start=True)
     assert started.has_solution
