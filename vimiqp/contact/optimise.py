@@ -1,11 +1,14 @@
 """Solve a CTO problem: build, solve (feasibility, or the cost J by outer approximation),
-polish to exact torques, decode.
+polish to exact torques (``vimiqp.contact.polish``), decode.
 
-HiGHS solves MILPs and convex QPs but not MIQPs, so the final call's convex MIQP is
-solved by outer approximation: a MILP master whose squares are epigraph variables
-bounded below by tangent cuts gives a lower bound; with its binaries fixed, a convex
-QP gives an upper bound; cuts at both points are added and the loop repeats until the
-relative gap is at most ``options.mip_gap``.
+A long feasibility call first tries constant grasps (``vimiqp.contact.schedules``), then
+the schedule MILP. HiGHS solves MILPs and convex QPs but not MIQPs, so the final call's
+convex MIQP is solved by outer approximation: a MILP master whose squares are epigraph
+variables bounded below by tangent (perspective) cuts gives a lower bound; with its
+binaries fixed, a convex QP gives an upper bound; cuts at both points are added and the
+loop repeats until the relative gap is at most ``options.mip_gap``. Every upper-bound
+solution is kept, so that a cheapest schedule without exact torques can give way to the
+next one.
 """
 
 from __future__ import annotations
