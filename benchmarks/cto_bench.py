@@ -3,8 +3,9 @@
 Run: ``.venv/bin/python benchmarks/cto_bench.py [RUNS] [STEPS ...]``. The 0.2 x 0.6 peg of
 scenarios/peg.yaml is carried through the air (never touching floor or ceiling), drifting
 left by 0.3 m and turning by up to 10 degrees, with 2 fingers; feasibility calls, the
-median of RUNS (default 3) per length, time limit 120 s per call; then one final-cost call
-at 20 steps. Each solve is timed and labelled by phase: a constant grasp (facets pinned,
+median of RUNS (default 3) per length, time limit 120 s per call; then final-cost calls
+at 20 steps: the lift and the pivot of the 0.2 m square of tests/test_contact.py, and
+the carry of the peg. Each solve is timed and labelled by phase: a constant grasp (facets pinned,
 ``vimiqp.contact.schedules``), the one-piece ("coarse") MILP, the exact polish LPs, and
 the full ``mccormick_segments`` MILP when the polish fails. "solver s" is wall time of the
 solves through pyomo (its model updates included); "HiGHS s" is HiGHS's own run time.
@@ -25,7 +26,7 @@ import numpy as np
 
 import vimiqp.contact.optimise as optimise
 from vimiqp.contact import build_problem, solve_cto
-from vimiqp.scenario import Scenario, load_scenario
+from vimiqp.scenario import Environment, Fingers, ObjectShape, Pose, Scenario, load_scenario
 from vimiqp.solver import SolveOutcome, SolverSession
 
 PEG = Path(__file__).resolve().parents[1] / "scenarios" / "peg.yaml"
@@ -81,8 +82,36 @@ def carry(steps: int) -> np.ndarray:
                      math.radians(10.0) * np.sin(math.pi * u / 2)], axis=1)
 
 
-def one_call(scenario: Scenario, steps: int, with_cost: bool) -> dict[str, object]:
-    problem = build_problem(scenario, carry(steps), scenario.planner, with_cost=with_cost)
+def square() -> Scenario:
+    """The 0.2 m square (0.1 kg) on the floor of a 2 x 1 m box, as in tests/test_contact.py."""
+    rest = Pose(0.0, 0.1, 0.0)
+    return Scenario(name="square", plane="sagittal",
+                    object=ObjectShape(((-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1)),
+                                       mass=0.1),
+                    environment=Environment(boundary=((-1.0, 0.0), (1.0, 0.0), (1.0, 1.0),
+                                                      (-1.0, 1.0))),
+                    start=rest, goal=rest, fingers=Fingers(count=2, max_force=10.0))
+
+
+def lift(steps: int) -> np.ndarray:
+    """The square lifted 1 cm per step from y = 0.4 (in the air throughout)."""
+    return np.array([[0.0, 0.4 + 0.01 * k, 0.0] for k in range(steps)])
+
+
+def pivot(steps: int, degrees: float = 30.0) -> np.ndarray:
+    """The square turned CCW about its bottom-left corner (-0.1, 0), which stays on the floor."""
+    out = []
+    for k in range(steps):
+        th = math.radians(degrees) * k / (steps - 1)
+        c, s = math.cos(th), math.sin(th)
+        out.append([-0.1 + 0.1 * c - 0.1 * s, 0.1 * s + 0.1 * c, th])
+    return np.array(out)
+
+
+def one_call(scenario: Scenario, steps: int, with_cost: bool,
+             poses: np.ndarray | None = None) -> dict[str, object]:
+    poses = carry(steps) if poses is None else poses
+    problem = build_problem(scenario, poses, scenario.planner, with_cost=with_cost)
     TimedSession.log = []
     HIGHS_RUNS.clear()
     t0 = time.perf_counter()
@@ -94,7 +123,8 @@ def one_call(scenario: Scenario, steps: int, with_cost: bool) -> dict[str, objec
     return {"status": result.status, "wall": wall, "build": result.build_time,
             "solver": sum(phases.values()), "highs": sum(HIGHS_RUNS), "phases": phases,
             "size": result.size, "polished": result.polished, "gap": result.gap,
-            "objective": result.objective, "torque": result.torque_residual}
+            "objective": result.objective, "bound": result.lower_bound,
+            "torque": result.torque_residual}
 
 
 def row(steps: int, calls: list[dict[str, object]]) -> str:
@@ -126,10 +156,15 @@ def main(runs: int, lengths: list[int]) -> None:
     for steps in lengths:
         calls = [one_call(scenario, steps, with_cost=False) for _ in range(runs)]
         print(row(steps, calls), flush=True)
-    cost = one_call(scenario, 20, with_cost=True)
-    print(f"final cost, 20 steps: {cost['status']}, wall {cost['wall']:.2f} s, objective "
-          f"{cost['objective']}, gap {cost['gap']}, polished {cost['polished']}, torque "
-          f"residual {cost['torque']}, phases {cost['phases']}")
+    print("\nfinal-cost calls, 20 steps:\n| trajectory | status | J | bound | gap | wall s | "
+          "torque residual N m |\n|---|---|---|---|---|---|---|")
+    cases = {"lift of the square": (square(), lift(20)),
+             "pivot of the square": (square(), pivot(20)),
+             "carry of the peg": (scenario, carry(20))}
+    for name, (scene, poses) in cases.items():
+        c = one_call(scene, 20, with_cost=True, poses=poses)
+        print(f"| {name} | {c['status']} | {c['objective']} | {c['bound']} | {c['gap']} | "
+              f"{c['wall']:.1f} | {c['torque']} |", flush=True)
 
 
 if __name__ == "__main__":
