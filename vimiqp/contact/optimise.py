@@ -25,10 +25,13 @@ from vimiqp.contact.decode import ContactSolution, decode, residuals
 from vimiqp.contact.model import build_model
 from vimiqp.contact.polish import (
     Pinned,
+    Snapshot,
     add_cuts,
+    add_cuts_here,
     cost_value,
     fix,
     free_binaries,
+    pin,
     polish,
     restore_linear_objective,
     restore_values,
@@ -121,16 +124,15 @@ def _solve_once(problem: CtoProblem, deadline: float, solver: str,
     m = build_model(problem)
     built = _Built(start, time.perf_counter() - start, model_size(m))
     session = SolverSession(m, solver)
-    if not problem.with_cost:
-        held = _solve_by_grasp(m, problem, session, deadline, grasps, built)
-        if held is not None:
-            return held
     if problem.with_cost:
         # A share of the time is kept for the polish: a cost call that runs out of time
         # should still return exact torques.
         oa_deadline = deadline - POLISH_SHARE * (deadline - time.perf_counter())
         outcome, bound, pool = _outer_approximation(m, problem, session, oa_deadline, grasps)
     else:
+        held = _solve_by_grasp(m, problem, session, deadline, grasps, built)
+        if held is not None:
+            return held
         outcome = session.solve(deadline - time.perf_counter(), rel_gap=1.0)
         bound, pool = (0.0 if outcome.has_solution else None), []
     if not outcome.has_solution:
@@ -192,16 +194,10 @@ def _try_grasp(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # n
 
 def _pin_grasp(m: pyo.ConcreteModel, grasp: Grasp) -> Pinned:
     """Pin the facet binaries T to ``grasp`` at every step (undo with ``unfix``)."""
-    pinned: Pinned = []
-    for c, held in zip(m.C, grasp.facets, strict=True):
-        for f in m.F:
-            value = 1.0 if f == held else 0.0
-            for t in m.S:
-                v = m.T[c, f, t]
-                pinned.append((v, v.lb, v.ub))
-                v.setlb(value)
-                v.setub(value)
-    return pinned
+    held = dict(zip(m.C, grasp.facets, strict=True))
+    keys = list(m.T.keys())
+    return pin([m.T[key] for key in keys], [1.0 if key[1] == held[key[0]] else 0.0
+                                            for key in keys])
 
 
 def _relative_gap(objective: float | None, bound: float | None) -> float | None:
@@ -210,7 +206,6 @@ def _relative_gap(objective: float | None, bound: float | None) -> float | None:
     return max(objective - bound, 0.0) / max(abs(objective), 1e-6)
 
 
-Snapshot = dict[int, float | None]
 Pool = list[tuple[float, Snapshot]]  # (true J, solution) of schedules with a QP solution
 
 
@@ -235,16 +230,17 @@ def _outer_approximation(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSes
         _add_to_pool(pool, *_upper_bound(m, P, session, deadline, binaries))
     bound = None
     for _ in range(P.options.oa_iterations):
-        if not pool or time.perf_counter() >= deadline:
+        if time.perf_counter() >= deadline:
             break
-        restore_values(m, pool[0][1])
+        if pool:
+            restore_values(m, pool[0][1])
         master = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-5,
-                               warm_start=True)
+                               warm_start=bool(pool))
         if not master.has_solution:
             break
         if master.bound is not None:  # a master stopped by the clock still has a dual bound
             bound = master.bound if bound is None else max(bound, master.bound)
-        add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
+        add_cuts_here(m)
         _add_to_pool(pool, *_upper_bound(m, P, session, deadline, binaries))
         gap = _relative_gap(pool[0][0], bound) if pool else None
         log.debug("outer approximation: master %s in %.2f s, bound %s, best %s, gap %s",
@@ -301,7 +297,7 @@ def _feasible_schedule(m: pyo.ConcreteModel, session: SolverSession, deadline: f
 
 def _upper_bound(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
                  deadline: float, binaries: list[pyo.Var]
-                 ) -> tuple[float, dict[int, float | None] | None]:
+                 ) -> tuple[float, Snapshot | None]:
     """With the loaded schedule fixed, the convex QP: its true J and a snapshot of its
     solution (inf, None without one); tangent cuts are added at its point."""
     pinned = fix(binaries, integral=True)
@@ -310,7 +306,7 @@ def _upper_bound(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  #
         upper = solve_qp(m, P, session, deadline)
         if not upper.has_solution:
             return np.inf, None
-        add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
+        add_cuts_here(m)
         return cost_value(m, P), snapshot(m)
     finally:
         restore_linear_objective(m)

@@ -26,27 +26,35 @@ CUTTING_PLANE_ROUNDS = 40  # LPs of the cutting-plane fallback for one fixed-sch
 CUTTING_PLANE_GAP = 1e-5  # relative distance of its last LP value to the true J
 DESCENT_PENALTY = 1e3  # J per N m of linearisation error in the cost descent's LPs
 
+Pinned = list[tuple[pyo.Var, float | None, float | None]]  # variables and their old bounds
+Snapshot = dict[int, float | None]  # variable values by id(variable)
+
+
 def free_binaries(m: pyo.ConcreteModel) -> list[pyo.Var]:
     return [v for v in m.component_data_objects(pyo.Var) if v.is_binary() and not v.fixed]
 
 
-Pinned = list[tuple[pyo.Var, float | None, float | None]]
-
-
-def fix(variables: list[pyo.Var], integral: bool) -> Pinned:
-    """Pin variables at their values through their bounds, not ``Var.fix()``: the
-    persistent solver then only changes column bounds, where fixing would make it
-    rebuild every constraint that mentions them (measured: 2/3 of planning time)."""
+def pin(variables: list[pyo.Var], values: list[float]) -> Pinned:
+    """Pin variables at values through their bounds, not ``Var.fix()``: the persistent
+    solver then only changes column bounds, where fixing would make it rebuild every
+    constraint that mentions them (measured: 2/3 of planning time). Undo with ``unfix``."""
     saved: Pinned = []
-    for v in variables:
-        value = pyo.value(v)
+    for v, value in zip(variables, values, strict=True):
         saved.append((v, v.lb, v.ub))
-        if integral:
-            value = round(value)
-            v.domain = pyo.Reals  # a QP with integer columns is refused, even pinned ones
         v.setlb(value)
         v.setub(value)
     return saved
+
+
+def fix(variables: list[pyo.Var], integral: bool) -> Pinned:
+    """Pin variables at their loaded values (binaries rounded, and made continuous: a QP
+    with integer columns is refused, even pinned ones)."""
+    values = [float(pyo.value(v)) for v in variables]
+    if integral:
+        values = [float(round(x)) for x in values]
+        for v in variables:
+            v.domain = pyo.Reals
+    return pin(variables, values)
 
 
 def unfix(saved: Pinned, integral: bool) -> None:
@@ -152,7 +160,7 @@ def _descend_cost(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  
         for _ in range(P.options.polish_rounds):
             if time.perf_counter() >= deadline:
                 break
-            add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
+            add_cuts_here(m)
             stepped = _linearised_solve(m, P, session, deadline, radius) is not None
             if stepped and _exact_cost(m, P, session, deadline) \
                     and cost_value(m, P) < best - 1e-9 * max(abs(best), 1.0):
@@ -166,12 +174,12 @@ def _descend_cost(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  
     log.debug("cost descent over the contact points: J %.6g -> %.6g", start, best)
 
 
-def snapshot(m: pyo.ConcreteModel) -> dict[int, float | None]:
+def snapshot(m: pyo.ConcreteModel) -> Snapshot:
     """The values of every variable of ``m`` (by id), to put back with ``restore_values``."""
     return {id(v): v.value for v in m.component_data_objects(pyo.Var)}
 
 
-def restore_values(m: pyo.ConcreteModel, values: dict[int, float | None]) -> None:
+def restore_values(m: pyo.ConcreteModel, values: Snapshot) -> None:
     for v in m.component_data_objects(pyo.Var):
         if id(v) in values and not v.fixed:
             v.set_value(values[id(v)], skip_validation=True)
@@ -292,9 +300,14 @@ def _cutting_planes(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,
         true = cost_value(m, P)
         if true - outcome.objective <= CUTTING_PLANE_GAP * max(abs(true), 1.0):
             break
-        add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
+        add_cuts_here(m)
         outcome = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-6)
     return outcome
+
+
+def add_cuts_here(m: pyo.ConcreteModel) -> None:
+    """Tangent cuts of J's squares at the loaded solution."""
+    add_cuts(m, np.array([pyo.value(m.q[i]) for i in m.Q]))
 
 
 def add_cuts(m: pyo.ConcreteModel, points: np.ndarray) -> None:
