@@ -26,10 +26,14 @@ import numpy as np
 
 import vimiqp.contact.optimise as optimise
 from vimiqp.contact import build_problem, solve_cto
-from vimiqp.scenario import Environment, Fingers, ObjectShape, Pose, Scenario, load_scenario
+from vimiqp.scenario import Scenario, load_scenario
 from vimiqp.solver import SolveOutcome, SolverSession
 
-PEG = Path(__file__).resolve().parents[1] / "scenarios" / "peg.yaml"
+ROOT = Path(__file__).resolve().parents[1]
+PEG = ROOT / "scenarios" / "peg.yaml"
+sys.path.insert(0, str(ROOT / "tests"))  # the square scenes the contact tests use
+from square_scenes import lift, pivot, square_scenario  # noqa: E402
+
 TIME_LIMIT = 120.0
 
 
@@ -82,32 +86,6 @@ def carry(steps: int) -> np.ndarray:
                      math.radians(10.0) * np.sin(math.pi * u / 2)], axis=1)
 
 
-def square() -> Scenario:
-    """The 0.2 m square (0.1 kg) on the floor of a 2 x 1 m box, as in tests/test_contact.py."""
-    rest = Pose(0.0, 0.1, 0.0)
-    return Scenario(name="square", plane="sagittal",
-                    object=ObjectShape(((-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1)),
-                                       mass=0.1),
-                    environment=Environment(boundary=((-1.0, 0.0), (1.0, 0.0), (1.0, 1.0),
-                                                      (-1.0, 1.0))),
-                    start=rest, goal=rest, fingers=Fingers(count=2, max_force=10.0))
-
-
-def lift(steps: int) -> np.ndarray:
-    """The square lifted 1 cm per step from y = 0.4 (in the air throughout)."""
-    return np.array([[0.0, 0.4 + 0.01 * k, 0.0] for k in range(steps)])
-
-
-def pivot(steps: int, degrees: float = 30.0) -> np.ndarray:
-    """The square turned CCW about its bottom-left corner (-0.1, 0), which stays on the floor."""
-    out = []
-    for k in range(steps):
-        th = math.radians(degrees) * k / (steps - 1)
-        c, s = math.cos(th), math.sin(th)
-        out.append([-0.1 + 0.1 * c - 0.1 * s, 0.1 * s + 0.1 * c, th])
-    return np.array(out)
-
-
 def one_call(scenario: Scenario, steps: int, with_cost: bool,
              poses: np.ndarray | None = None) -> dict[str, object]:
     poses = carry(steps) if poses is None else poses
@@ -158,8 +136,8 @@ def main(runs: int, lengths: list[int]) -> None:
         print(row(steps, calls), flush=True)
     print("\nfinal-cost calls, 20 steps:\n| trajectory | status | J | bound | gap | wall s | "
           "torque residual N m |\n|---|---|---|---|---|---|---|")
-    cases = {"lift of the square": (square(), lift(20)),
-             "pivot of the square": (square(), pivot(20)),
+    cases = {"lift of the square": (square_scenario(), lift(20, dy=0.01)),
+             "pivot of the square": (square_scenario(), pivot(20)),
              "carry of the peg": (scenario, carry(20))}
     for name, (scene, poses) in cases.items():
         c = one_call(scene, 20, with_cost=True, poses=poses)

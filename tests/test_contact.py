@@ -12,14 +12,15 @@ import math
 
 import numpy as np
 import pytest
+from square_scenes import lift as _lift
+from square_scenes import pivot as _pivot
+from square_scenes import square_scenario as _scenario
 
 from vimiqp.contact import CtoProblem, CtoResult, FingerBoundary, build_problem, solve_cto
 from vimiqp.contact.decode import ContactSolution
 from vimiqp.options import PlannerOptions
-from vimiqp.scenario import Environment, Fingers, ObjectShape, Plane, Pose, Scenario
+from vimiqp.scenario import Environment, Scenario
 
-SQUARE = ((-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1))  # facets 0 bottom .. 3 left
-BOX = Environment(boundary=((-1.0, 0.0), (1.0, 0.0), (1.0, 1.0), (-1.0, 1.0)))
 # A slot exactly as wide as the square: with the 2 mm finger clearance only its top facet
 # can be touched while it is inside; the slot floor is y = 0, its walls x = +-0.1.
 SLOT = Environment(boundary=((-0.1, 0.0), (0.1, 0.0), (0.1, 0.3), (1.0, 0.3), (1.0, 1.0),
@@ -27,33 +28,11 @@ SLOT = Environment(boundary=((-0.1, 0.0), (0.1, 0.0), (0.1, 0.3), (1.0, 0.3), (1
 TIME_LIMIT = 60.0
 
 
-def _scenario(environment: Environment = BOX, mass: float = 0.1,
-              plane: Plane = "sagittal") -> Scenario:
-    rest = Pose(0.0, 0.1, 0.0)
-    return Scenario(name="square", plane=plane, object=ObjectShape(SQUARE, mass=mass),
-                    environment=environment, start=rest, goal=rest,
-                    fingers=Fingers(count=2, max_force=10.0))
-
-
 def _solve(scenario: Scenario, poses: np.ndarray, with_cost: bool = False, **options: object
            ) -> tuple[CtoProblem, CtoResult]:
     opts = PlannerOptions().with_overrides(**options)
     problem = build_problem(scenario, poses, opts, with_cost=with_cost)
     return problem, solve_cto(problem, TIME_LIMIT)
-
-
-def _lift(steps: int, y0: float = 0.4, dy: float = 0.015) -> np.ndarray:
-    return np.array([[0.0, y0 + dy * k, 0.0] for k in range(steps)])
-
-
-def _pivot(steps: int = 8, degrees: float = 30.0) -> np.ndarray:
-    """Turn the square CCW about its bottom-left corner (-0.1, 0) from 0 to ``degrees``."""
-    out = []
-    for k in range(steps):
-        th = math.radians(degrees) * k / (steps - 1)
-        c, s = math.cos(th), math.sin(th)
-        out.append([-0.1 + 0.1 * c - 0.1 * s, 0.1 * s + 0.1 * c, th])
-    return np.array(out)
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> float:

@@ -7,7 +7,9 @@ same balances as every other solve), when none works the MILP must still decide.
 from __future__ import annotations
 
 import numpy as np
-from test_contact import _assert_balanced, _lift, _scenario, _solve
+from square_scenes import lift as _lift
+from square_scenes import square_scenario as _scenario
+from test_contact import _assert_balanced, _solve
 
 from vimiqp.contact import FingerBoundary, build_problem
 from vimiqp.contact.schedules import grasp_schedules

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pyomo.environ as pyo
-from test_contact import _scenario
+from square_scenes import square_scenario as _scenario
 
 from vimiqp.contact import build_model, build_problem
 from vimiqp.options import PlannerOptions
