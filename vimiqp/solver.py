@@ -10,6 +10,7 @@ time-limit are results (``SolveOutcome.status``); a missing or crashed solver ra
 
 from __future__ import annotations
 
+import functools
 import logging
 import math
 import time
@@ -174,6 +175,18 @@ def _finite(value: Any) -> float | None:
 
 
 def _highs() -> Any:
+    solver = _highs_with_start()()
+    if not solver.available():
+        raise SolverError("HiGHS is not installed: pip install highspy")
+    return solver
+
+
+@functools.cache
+def _highs_with_start() -> type:
+    """pyomo's persistent HiGHS, subclassed once per process so that it can pass a MIP
+    start just before HiGHS runs: a start set earlier is discarded by pyomo's own model
+    update (its objective is re-sent on every solve), as measured: no incumbent after
+    5 s with the start."""
     try:
         from pyomo.contrib.solver.solvers.highs import Highs
     except ImportError as exc:  # pragma: no cover - depends on the pyomo version
@@ -181,10 +194,6 @@ def _highs() -> Any:
                           "pip install 'pyomo>=6.9'") from exc
 
     class HighsWithStart(Highs):
-        """pyomo's persistent HiGHS that can pass a MIP start just before HiGHS runs:
-        a start set earlier is discarded by pyomo's own model update (its objective is
-        re-sent on every solve), as measured: no incumbent after 5 s with the start."""
-
         start_from: pyo.ConcreteModel | None = None
 
         def _solve(self) -> Any:
@@ -199,10 +208,7 @@ def _highs() -> Any:
                 self.start_from = None
             return super()._solve()
 
-    solver = HighsWithStart()
-    if not solver.available():
-        raise SolverError("HiGHS is not installed: pip install highspy")
-    return solver
+    return HighsWithStart
 
 
 def write_model(model: pyo.ConcreteModel, path: str | Path) -> Path:

@@ -328,7 +328,7 @@ def add_cost(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
             for sign in (-1.0, 1.0):
                 slack = sum(mu * m.fn[c, f, t] + sign * m.ft[c, f, t] for f in m.F)
                 m.margin.add(m.beta[c, t] <= scale * slack)
-            _tighten_margin(m, c, t, mu, beta_max)
+            _tighten_margin(m, c, t, mu, scale, beta_max)
     terms = _square_terms(m, P)
     m.Q = pyo.Set(initialize=range(len(terms)))
     m.q = pyo.Var(m.Q)
@@ -342,12 +342,12 @@ def add_cost(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
     m.margin_term = pyo.Expression(expr=margin)
 
 
-def _tighten_margin(m: pyo.ConcreteModel, c: int, t: int, mu: float, beta_max: float) -> None:
+def _tighten_margin(m: pyo.ConcreteModel, c: int, t: int, mu: float, scale: float,
+                    beta_max: float) -> None:
     """Valid for every integer schedule, and what makes the master's bound useful: in the
     relaxation a finger half on two opposite facets could push on both, its forces
     cancelling, and collect a margin for nothing (seen: a bound of 1.2 under a cost of 25).
     The margin is zero off contact and is measured on the touched facet's own cone."""
-    scale = 1.0 / np.sqrt(1 + mu * mu)
     m.margin.add(m.beta[c, t] <= beta_max * m.contact[c, t])
     for f in m.F:
         for sign in (-1.0, 1.0):
