@@ -5,15 +5,25 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
-.PHONY: install plan test lint scenarios regression-update roadmap-bench cto-bench bench clean
+.PHONY: install upgrade plan test lint scenarios regression-update roadmap-bench cto-bench bench clean
 
 install: $(STAMP)
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml constraints.txt
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[dev]'
+	$(BIN)/pip install --quiet --constraint constraints.txt -e '.[dev]'
 	touch $(STAMP)
+
+# Moves the pins: newest releases within pyproject.toml's ranges, then the regression is
+# re-made and the diffs of constraints.txt and the baseline are shown for review.
+upgrade: install
+	$(BIN)/pip install --quiet --upgrade -e '.[dev]'
+	{ sed -n '1,2p' constraints.txt; $(BIN)/pip freeze --exclude-editable; } > constraints.new
+	mv constraints.new constraints.txt
+	$(BIN)/python -m tests.regression.update_baseline
+	git --no-pager diff --stat constraints.txt tests/regression/baseline.json
+	git --no-pager diff constraints.txt
 
 plan: install
 	$(BIN)/vimiqp plan scenarios/peg.yaml
