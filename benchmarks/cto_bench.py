@@ -26,7 +26,8 @@ import numpy as np
 
 import vimiqp.contact.optimise as optimise
 from vimiqp.contact import build_problem, solve_cto
-from vimiqp.scenario import Scenario, load_scenario
+from vimiqp.scenario import Scenario
+from vimiqp.scenario.reader import load_scenario
 from vimiqp.solver import SolveOutcome, SolverSession
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -74,7 +75,7 @@ def _timed_run(self: highspy.Highs) -> object:
 
 def cpu_model() -> str:
     """The CPU model name, as the benchmark command reports it."""
-    from vimiqp.bench import machine_info
+    from vimiqp.runs.bench import machine_info
 
     return str(machine_info()["cpu"])
 

@@ -17,7 +17,7 @@ from pathlib import Path
 import shapely
 
 from vimiqp.roadmap import build_roadmap, value_iteration
-from vimiqp.scenario import load_scenario
+from vimiqp.scenario.reader import load_scenario
 
 PAPER = ("block-pivot", "corridor", "peg", "t-unpeg", "unpeg", "unpeg-traversal")
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
@@ -25,7 +25,7 @@ SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 
 def cpu_model() -> str:
     """The CPU model name, as the benchmark command reports it."""
-    from vimiqp.bench import machine_info
+    from vimiqp.runs.bench import machine_info
 
     return str(machine_info()["cpu"])
 

@@ -15,8 +15,8 @@ from pathlib import Path
 from click.testing import CliRunner
 from scene_text import square_in_box
 
-from vimiqp.batch import BatchJob, BatchRow, exit_status, plan_job, run_batch, write_summary
 from vimiqp.cli.main import cli
+from vimiqp.runs.batch import BatchJob, BatchRow, exit_status, plan_job, run_batch, write_summary
 
 
 def _rest(name: str) -> str:

@@ -10,7 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from vimiqp.bench import (
+from vimiqp.geometry.collision import free_space, pose_is_free
+from vimiqp.options import PlannerOptions
+from vimiqp.render.complexity import draw_complexity
+from vimiqp.runs.bench import (
     PAPER_TIMES_S,
     BenchSettings,
     RunRecord,
@@ -26,10 +29,8 @@ from vimiqp.bench import (
     se2_distance,
     summarise,
 )
-from vimiqp.geometry.collision import free_space, pose_is_free
-from vimiqp.options import PlannerOptions
-from vimiqp.render.bench import ablation_markdown, draw_complexity, summary_markdown
-from vimiqp.scenario import load_scenario
+from vimiqp.runs.report import ablation_markdown, summary_markdown
+from vimiqp.scenario.reader import load_scenario
 
 CORRIDOR = Path(__file__).parent.parent / "scenarios" / "corridor.yaml"
 

@@ -12,7 +12,7 @@ from square_scenes import square_scenario as _scenario
 from test_contact import _assert_balanced, _solve
 
 from vimiqp.contact import FingerBoundary, build_problem
-from vimiqp.contact.schedules import grasp_schedules
+from vimiqp.contact.grasps import grasp_schedules
 from vimiqp.options import PlannerOptions
 
 

@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 
 from vimiqp.geometry.collision import free_space
-from vimiqp.motion import first_collision, knots, pivot_motion, vertex_supports
-from vimiqp.planner import plan_contacts
-from vimiqp.scenario import load_scenario
+from vimiqp.motion.sampling import first_collision, knots, pivot_motion, vertex_supports
+from vimiqp.scenario.reader import load_scenario
+from vimiqp.search.forward import plan_contacts
 from vimiqp.verify import verify_plan
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"

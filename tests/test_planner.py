@@ -9,8 +9,8 @@ import pytest
 from click.testing import CliRunner
 
 from vimiqp.cli.main import cli
-from vimiqp.planner import plan
 from vimiqp.scenario import Environment, Fingers, ObjectShape, Pose, Scenario
+from vimiqp.search.forward import plan
 from vimiqp.verify import verify_plan
 
 SQUARE = ((-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1))

@@ -25,8 +25,8 @@ from hypothesis import strategies as st
 from vimiqp.cli.main import cli
 from vimiqp.geometry.polygons import centroid, counter_clockwise
 from vimiqp.planfile import STATUSES
-from vimiqp.planner import plan
 from vimiqp.scenario import Environment, Fingers, ObjectShape, Pose, Scenario
+from vimiqp.search.forward import plan
 from vimiqp.verify import verify_plan
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -23,7 +23,8 @@ from vimiqp.roadmap import (
     successors_by_value,
     value_iteration,
 )
-from vimiqp.scenario import Environment, ObjectShape, Pose, Scenario, load_scenario
+from vimiqp.scenario import Environment, ObjectShape, Pose, Scenario
+from vimiqp.scenario.reader import load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 PAPER = ("block-pivot", "corridor", "peg", "t-unpeg", "unpeg", "unpeg-traversal")

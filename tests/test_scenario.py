@@ -15,8 +15,9 @@ from vimiqp.errors import ScenarioError
 from vimiqp.geometry.collision import free_space, object_polygon, penetration_depth
 from vimiqp.geometry.polygons import signed_area
 from vimiqp.options import PlannerOptions
-from vimiqp.scenario import Fingers, Friction, Scenario, load_scenario
-from vimiqp.scenario_checks import parse_scenario
+from vimiqp.scenario import Fingers, Friction, Scenario
+from vimiqp.scenario.checks import parse_scenario
+from vimiqp.scenario.reader import load_scenario
 
 BAD = Path(__file__).parent / "data" / "bad"
 SHIPPED = {"block-pivot", "corridor", "peg", "t-unpeg", "unpeg", "unpeg-traversal"}

@@ -11,13 +11,8 @@ import synthetic_plans as sp
 
 from vimiqp.planfile import ContactForce, FingerState, Plan
 from vimiqp.scenario import Environment, ObjectShape, Pose, Scenario
-from vimiqp.verify import (
-    CONE_TOL,
-    FORCE_BALANCE_TOL,
-    PENETRATION_TOL,
-    Verification,
-    verify_plan,
-)
+from vimiqp.verify import Verification, verify_plan
+from vimiqp.verify.rules import CONE_TOL, FORCE_BALANCE_TOL, PENETRATION_TOL
 
 
 def check(result: Verification, name: str):  # type: ignore[no-untyped-def]

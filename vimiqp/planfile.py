@@ -9,13 +9,12 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
 from vimiqp.errors import PlanFileError
+from vimiqp.fileio import write_json_atomic
 
 FORMAT = "vimiqp.plan/1"
 Status = Literal["solved", "no_path", "infeasible", "timeout"]
@@ -143,29 +142,6 @@ def _contact_to_dict(contact: ContactForce) -> dict[str, Any]:
 def write_plan(plan: Plan, path: str | Path) -> Path:
     """Write the plan as JSON atomically (temporary file, then rename)."""
     return write_json_atomic(plan_to_dict(plan), path)
-
-
-def write_json_atomic(data: Any, path: str | Path) -> Path:
-    """Write ``data`` as JSON so that a reader never sees a half-written file."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            json.dump(data, fh, indent=1, allow_nan=False, default=_json_default)
-            fh.write("\n")
-        os.chmod(tmp, 0o644)  # mkstemp makes it 0600; other tools (and users) read plans
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
-
-
-def _json_default(value: Any) -> Any:
-    if hasattr(value, "tolist"):
-        return value.tolist()
-    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
 
 
 def read_plan(path: str | Path) -> Plan:

@@ -17,9 +17,9 @@ from typing import Any
 
 import pytest
 
-from vimiqp.batch import BatchRow
 from vimiqp.planfile import read_plan
-from vimiqp.scenario import load_scenario
+from vimiqp.runs.batch import BatchRow
+from vimiqp.scenario.reader import load_scenario
 from vimiqp.verify import verify_plan
 
 from .update_baseline import BASELINE, FORMAT, run, scenario_files

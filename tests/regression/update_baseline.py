@@ -19,8 +19,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from vimiqp.batch import BatchJob, BatchRow, run_batch
-from vimiqp.planfile import write_json_atomic
+from vimiqp.fileio import write_json_atomic
+from vimiqp.runs.batch import BatchJob, BatchRow, run_batch
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios"

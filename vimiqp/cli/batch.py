@@ -12,8 +12,8 @@ import click
 from rich.live import Live
 from rich.table import Table
 
-from vimiqp.batch import BatchJob, BatchRow, check_files, exit_status, run_batch, write_summary
 from vimiqp.cli.common import reports_errors, setup_logging, stderr, stdout
+from vimiqp.runs.batch import BatchJob, BatchRow, check_files, exit_status, run_batch, write_summary
 
 STATUS_STYLE = {"solved": "green", "error": "bold red", "bad_input": "bold red",
                 "running": "cyan", "queued": "dim"}

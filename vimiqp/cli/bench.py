@@ -11,10 +11,9 @@ from typing import Any
 
 import click
 
-from vimiqp.batch import write_text_atomic
-from vimiqp.bench import BenchSettings, machine_info, main_jobs, run_bench
 from vimiqp.cli.common import reports_errors, setup_logging, stdout
-from vimiqp.planfile import write_json_atomic
+from vimiqp.fileio import write_json_atomic, write_text_atomic
+from vimiqp.runs.bench import BenchSettings, machine_info, main_jobs, run_bench
 
 
 @click.command("bench")
@@ -51,7 +50,8 @@ def bench(files: tuple[str, ...], repeat: int, out: str, time_limit: float, jobs
     _print_budget(settings)
     result = run_bench(settings, None if quiet else _on_event)
     folder = Path(out) / "bench"
-    from vimiqp.render.bench import draw_complexity, results_markdown  # matplotlib lazily
+    from vimiqp.render.complexity import draw_complexity  # matplotlib lazily
+    from vimiqp.runs.report import results_markdown
 
     markdown = results_markdown(result)
     paths = [write_json_atomic(result.as_dict(), folder / "results.json"),

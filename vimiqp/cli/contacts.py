@@ -8,11 +8,12 @@ from pathlib import Path
 import click
 import numpy as np
 
-from vimiqp.batch import finish_plan
 from vimiqp.cli.common import EXIT_NO_PLAN, fail, output_dir, reports_errors, setup_logging
 from vimiqp.cli.plan import summary
 from vimiqp.errors import MotionFileError
-from vimiqp.scenario import Scenario, load_scenario
+from vimiqp.runs.pipeline import finish_plan
+from vimiqp.scenario import Scenario
+from vimiqp.scenario.reader import load_scenario
 
 POSE_TOLERANCE = 1e-6  # metres / radians: the last row "is" the goal pose
 
@@ -37,7 +38,7 @@ def contacts(file: str, motion: str, out: str | None, time_limit: float | None,
     step at rest), the last one the goal; a header row and '#' comments are allowed; a
     blank line ends a leg (a leg is checked as the planner checks one sampled motion).
     Exit 0 when every leg has contacts, 1 when one has none, 2 on bad input."""
-    from vimiqp.planner import plan_contacts  # pyomo loads only when planning
+    from vimiqp.search.forward import plan_contacts  # pyomo loads only when planning
 
     setup_logging(-1 if quiet else verbose)
     scenario = load_scenario(file)

@@ -10,10 +10,10 @@ import click
 from rich.live import Live
 from rich.text import Text
 
-from vimiqp.batch import PlanOutcome, plan_to_folder
 from vimiqp.cli.common import EXIT_NO_PLAN, fail, output_dir, reports_errors, setup_logging, stderr
 from vimiqp.planfile import Plan
-from vimiqp.scenario import load_scenario
+from vimiqp.runs.pipeline import PlanOutcome, plan_to_folder
+from vimiqp.scenario.reader import load_scenario
 
 
 @click.command("plan")

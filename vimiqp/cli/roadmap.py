@@ -11,7 +11,7 @@ import click
 from vimiqp.cli.common import EXIT_NO_PLAN, fail, output_dir, reports_errors
 from vimiqp.render.roadmap import draw_roadmap
 from vimiqp.roadmap import Roadmap, RoadmapValues, best_region_path, build_roadmap, value_iteration
-from vimiqp.scenario import load_scenario
+from vimiqp.scenario.reader import load_scenario
 
 
 @click.command("roadmap")

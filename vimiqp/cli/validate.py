@@ -8,7 +8,7 @@ import click
 
 from vimiqp.cli.common import EXIT_BAD_INPUT, EXIT_OK, reports_errors
 from vimiqp.errors import VimiqpError
-from vimiqp.scenario import load_scenario
+from vimiqp.scenario.reader import load_scenario
 
 log = logging.getLogger(__name__)
 

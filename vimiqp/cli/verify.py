@@ -16,7 +16,7 @@ from rich.table import Table
 
 from vimiqp.cli.common import EXIT_NO_PLAN, fail, reports_errors, setup_logging, stdout
 from vimiqp.planfile import read_plan
-from vimiqp.scenario import load_scenario
+from vimiqp.scenario.reader import load_scenario
 from vimiqp.verify import Verification, verify_plan
 
 

@@ -22,6 +22,7 @@ import numpy as np
 import pyomo.environ as pyo
 
 from vimiqp.contact.decode import ContactSolution, decode, residuals
+from vimiqp.contact.grasps import Grasp, grasp_schedules
 from vimiqp.contact.model import build_model
 from vimiqp.contact.polish import (
     Pinned,
@@ -41,7 +42,6 @@ from vimiqp.contact.polish import (
     unfix,
 )
 from vimiqp.contact.problem import CtoProblem
-from vimiqp.contact.schedules import Grasp, grasp_schedules
 from vimiqp.solver import SolveOutcome, SolverSession, model_size
 
 log = logging.getLogger(__name__)

@@ -18,7 +18,7 @@ import numpy as np
 from shapely.geometry import Point
 from shapely.geometry.base import BaseGeometry
 
-from vimiqp.motion import (
+from vimiqp.motion.sampling import (
     Motion,
     Pose3,
     build_motion,

@@ -10,7 +10,6 @@ Units: metres, radians, newtons, seconds; world frame.
 from __future__ import annotations
 
 import logging
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -20,6 +19,7 @@ from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from vimiqp.fileio import atomic_path
 from vimiqp.geometry.polygons import rotation, to_world
 from vimiqp.planfile import ContactForce, FingerState, Plan, Step
 from vimiqp.render import style
@@ -140,8 +140,7 @@ def draw_animation(plan: Plan, path: Path, fps: int = 15, max_frames: int = 150)
     times = frame_times(plan, fps, max_frames)
     scale = style.force_scale(plan)
     fig, ax = _figure(plan)
-    tmp = style.temporary_sibling(path)
-    try:
+    with atomic_path(path) as tmp:
         writer = PillowWriter(fps=fps)
         with writer.saving(fig, tmp, dpi=DPI):
             for k, t in enumerate(times, start=1):
@@ -151,9 +150,5 @@ def draw_animation(plan: Plan, path: Path, fps: int = 15, max_frames: int = 150)
                 writer.grab_frame()
                 for artist in artists:
                     artist.remove()
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
     log.info("animation: %s (%d frames, %d bytes)", path, len(times), path.stat().st_size)
     return path

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import logging
 import math
-import os
 import textwrap
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,6 +19,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from vimiqp.fileio import atomic_path
 from vimiqp.planfile import Plan, Step
 from vimiqp.render import style
 
@@ -254,12 +254,7 @@ def draw_storyboard(plan: Plan, path: Path, dpi: float = 110) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig = render_storyboard(plan, dpi)
-    tmp = style.temporary_sibling(path)
-    try:
+    with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=dpi, format="png")
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
     log.info("storyboard: %s (%d key frames)", path, len(key_frames(plan)))
     return path

@@ -18,6 +18,7 @@ from matplotlib.patches import PathPatch
 from matplotlib.path import Path as MplPath
 from shapely.geometry import Polygon
 
+from vimiqp.fileio import atomic_path
 from vimiqp.geometry.regions import polygons_of
 from vimiqp.render.style import new_figure
 from vimiqp.roadmap import Roadmap, RoadmapValues, Slice, best_region_path
@@ -58,7 +59,8 @@ def draw_roadmap(scenario: Scenario, roadmap: Roadmap, values: RoadmapValues,
     """Write the roadmap picture as a PNG at ``path`` and return the path."""
     fig = render_roadmap(scenario, roadmap, values)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, format="png")
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png")
     return path
 
 

@@ -8,10 +8,8 @@ objects on an Agg canvas: no pyplot state, never a window.
 from __future__ import annotations
 
 import math
-import os
 import textwrap
 from collections.abc import Iterable, Sequence
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -48,14 +46,6 @@ def new_figure(width_in: float, height_in: float, dpi: float) -> Figure:
     fig = Figure(figsize=(width_in, height_in), dpi=dpi)
     FigureCanvasAgg(fig)
     return fig
-
-
-def temporary_sibling(path: Path) -> Path:
-    """A temporary name in ``path``'s folder, same suffix (writers pick formats by it).
-
-    Not mkstemp: that creates mode 0600, and pictures should get the usual umask mode.
-    """
-    return path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
 
 
 def object_world(plan: Plan, pose: Sequence[float]) -> np.ndarray:

@@ -1,8 +1,6 @@
-"""Plan one scenario into its output folder, or many in parallel worker processes.
+"""Plan many scenario files in parallel worker processes.
 
-``plan_to_folder`` is what ``vimiqp plan`` does after reading its options: plan, verify
-independently, record the verification in ``stats.verification``, write ``plan.json``
-atomically and draw the pictures. ``run_batch`` runs it for many scenario files in
+``run_batch`` runs ``vimiqp.runs.pipeline.plan_to_folder`` for many scenario files in
 worker processes (spawn/forkserver context, so no solver state is shared by forking):
 each file becomes one ``BatchRow``, whatever happens to it. A bad file is a ``bad_input``
 row, a worker exception an ``error`` row with its one-line message, a worker process that
@@ -20,7 +18,6 @@ import logging
 import multiprocessing
 import os
 import signal
-import tempfile
 import time
 import traceback
 from collections.abc import Callable, Sequence
@@ -30,13 +27,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NoReturn
 
-import numpy as np
-
 from vimiqp.errors import ScenarioError, VimiqpError
-from vimiqp.options import PlannerOptions
-from vimiqp.planfile import Plan, write_json_atomic, write_plan
-from vimiqp.scenario import Scenario, load_scenario
-from vimiqp.verify import Verification, verify_plan
+from vimiqp.fileio import write_json_atomic, write_text_atomic
+from vimiqp.runs.pipeline import PlanOutcome, plan_to_folder
+from vimiqp.scenario.reader import load_scenario
 
 log = logging.getLogger(__name__)
 
@@ -47,15 +41,6 @@ CSV_COLUMNS = ("scenario", "file", "status", "time_s", "steps", "cto_calls", "ga
 Event = dict[str, Any]
 OnEvent = Callable[[Event], None]
 TERMINATE_GRACE_S = 3.0  # a worker inside a solver call sees SIGTERM only when it returns
-
-
-@dataclass(frozen=True)
-class PlanOutcome:
-    """One planned scenario: the plan (with ``stats.verification``), its check and file."""
-
-    plan: Plan
-    verification: Verification
-    path: Path
 
 
 @dataclass(frozen=True)
@@ -92,32 +77,6 @@ class BatchRow:
 
     def as_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
-
-
-def plan_to_folder(scenario: Scenario, options: PlannerOptions, folder: Path, render: bool,
-                   progress: Callable[[dict[str, Any]], None] | None = None) -> PlanOutcome:
-    """Plan, verify, write ``folder/plan.json`` (atomically) and, if ``render``, the
-    storyboard ``plan.png`` and animation ``plan.gif`` (both atomic too)."""
-    from vimiqp.planner import plan as run_planner  # pyomo loads only when planning
-
-    result = run_planner(scenario, options, np.random.default_rng(options.seed), progress)
-    return finish_plan(result, scenario, folder, render)
-
-
-def finish_plan(result: Plan, scenario: Scenario, folder: Path, render: bool) -> PlanOutcome:
-    """Verify a plan, write ``folder/plan.json`` (atomically) and, if ``render``, draw
-    ``plan.png`` and ``plan.gif``."""
-    verification = verify_plan(result, scenario)
-    result = dataclasses.replace(result, stats=result.stats | {
-        "verification": verification.as_dict()})
-    path = write_plan(result, folder / "plan.json")
-    if render:
-        from vimiqp.render.animation import draw_animation  # matplotlib only when drawing
-        from vimiqp.render.plan import draw_storyboard
-
-        draw_storyboard(result, folder / "plan.png")
-        draw_animation(result, folder / "plan.gif")
-    return PlanOutcome(result, verification, path)
 
 
 def row_from_outcome(file: str, outcome: PlanOutcome) -> BatchRow:
@@ -362,17 +321,3 @@ def write_summary(rows: Sequence[BatchRow], folder: Path,
     for row in rows:
         writer.writerow({k: "" if v is None else v for k, v in row.as_dict().items()})
     return json_path, write_text_atomic(buffer.getvalue(), folder / "summary.csv")
-
-
-def write_text_atomic(text: str, path: Path) -> Path:
-    """Write ``text`` so that a reader never sees a half-written file (temp, then rename)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path

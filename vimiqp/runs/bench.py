@@ -22,16 +22,11 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
-from vimiqp.batch import (
-    BatchJob,
-    BatchRow,
-    OnEvent,
-    one_line,
-    plan_to_folder,
-    row_from_outcome,
-    run_batch,
-)
-from vimiqp.bench_complexity import (
+from vimiqp.errors import ScenarioError, VimiqpError
+from vimiqp.options import PlannerOptions
+from vimiqp.planfile import read_plan
+from vimiqp.runs.batch import BatchJob, BatchRow, OnEvent, one_line, row_from_outcome, run_batch
+from vimiqp.runs.complexity import (
     COUNTERS,
     LINEAR_R2,
     LineFit,
@@ -43,10 +38,9 @@ from vimiqp.bench_complexity import (
     roadmap_path_poses,
     se2_distance,
 )
-from vimiqp.errors import ScenarioError, VimiqpError
-from vimiqp.options import PlannerOptions
-from vimiqp.planfile import read_plan
-from vimiqp.scenario import Pose, load_scenario
+from vimiqp.runs.pipeline import plan_to_folder
+from vimiqp.scenario import Pose
+from vimiqp.scenario.reader import load_scenario
 
 __all__ = [
     "COUNTERS", "FORMAT", "LINEAR_R2", "PAPER_TIMES_S", "BenchJob", "BenchResult",

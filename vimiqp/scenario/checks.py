@@ -21,8 +21,9 @@ from shapely.geometry import Polygon
 
 from vimiqp.errors import GeometryError, ScenarioError
 from vimiqp.geometry.collision import free_space, object_polygon, penetration_depth
+from vimiqp.geometry.polygons import counter_clockwise
 from vimiqp.options import PlannerOptions
-from vimiqp.scenario import (
+from vimiqp.scenario.model import (
     FORMAT,
     Environment,
     Fingers,
@@ -31,8 +32,6 @@ from vimiqp.scenario import (
     Point,
     Pose,
     Scenario,
-    ccw,
-    parse_yaml,
 )
 
 __all__ = ["parse_scenario"]
@@ -279,7 +278,7 @@ class _Block:
         problem = _polygon_problem(points, what)
         if problem:
             self.fail(name, problem, value, line)
-        return ccw(points)
+        return counter_clockwise([(x, y) for x, y in points])
 
 
 def _polygon_problem(points: list[tuple[float, ...]], what: str) -> str | None:
@@ -389,3 +388,14 @@ def _load(text: str, source: str) -> dict[Any, Any]:
                             f"({', '.join(TOP_REQUIRED)}, ...) (got {_show(data)})",
                             getattr(data, "line", 1))
     return data
+
+
+def parse_yaml(text: str, source: str) -> Any:
+    """YAML text to Python data, with syntax errors as ScenarioError."""
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        line = mark.line + 1 if mark is not None else None
+        problem = getattr(exc, "problem", None) or "invalid YAML"
+        raise ScenarioError(source, "<yaml>", f"syntax error: {problem}", line) from None

@@ -1,4 +1,6 @@
-"""Scenario files (`vimiqp.scenario/1`, see docs/scenario-format.md) as frozen dataclasses.
+"""The scenario types (`vimiqp.scenario/1`, see docs/scenario-format.md) as frozen dataclasses.
+
+A leaf of the import graph: reading and checking files is `vimiqp.scenario.reader`.
 
 Angles are degrees in the file and radians in every dataclass. Lengths metres,
 masses kilograms, forces newtons. Polygons are stored counter-clockwise.
@@ -8,16 +10,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any, Literal
+from typing import Literal
 
-import yaml
-
-from vimiqp.errors import ScenarioError
+from vimiqp.constants import GRAVITY
 from vimiqp.geometry.polygons import (
     Point,
     centroid,
-    counter_clockwise,
     inertia_about_centroid,
     radius_of_gyration,
 )
@@ -25,7 +23,6 @@ from vimiqp.options import PlannerOptions
 
 FORMAT = "vimiqp.scenario/1"
 Plane = Literal["sagittal", "traversal"]
-GRAVITY = 9.81  # m/s^2
 
 
 @dataclass(frozen=True)
@@ -114,31 +111,3 @@ class Scenario:
     def gravity(self) -> tuple[float, float]:
         """In-plane gravity (m/s^2): along -y in the sagittal plane, none in the traversal."""
         return (0.0, -GRAVITY) if self.plane == "sagittal" else (0.0, 0.0)
-
-
-def load_scenario(path: str | Path) -> Scenario:
-    """Read and validate a scenario file; raise ScenarioError naming file and key."""
-    from vimiqp.scenario_checks import parse_scenario  # validation lives beside the types
-
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ScenarioError(str(path), "<file>", f"cannot be read ({exc.strerror})") from None
-    return parse_scenario(text, str(path))
-
-
-def parse_yaml(text: str, source: str) -> Any:
-    """YAML text to Python data, with syntax errors as ScenarioError."""
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = mark.line + 1 if mark is not None else None
-        problem = getattr(exc, "problem", None) or "invalid YAML"
-        raise ScenarioError(source, "<yaml>", f"syntax error: {problem}", line) from None
-
-
-def ccw(vertices: Any) -> tuple[Point, ...]:
-    """Counter-clockwise tuple of points."""
-    return counter_clockwise(vertices)

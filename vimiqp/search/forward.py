@@ -19,9 +19,9 @@ import numpy as np
 
 from vimiqp.contact import CtoResult, build_problem, solve_cto
 from vimiqp.geometry.collision import free_space
+from vimiqp.motion.proposals import Edge, EdgeTries
 from vimiqp.options import PlannerOptions
 from vimiqp.planfile import Plan
-from vimiqp.proposals import Edge, EdgeTries
 from vimiqp.roadmap import (
     Roadmap,
     RoadmapValues,
@@ -30,7 +30,7 @@ from vimiqp.roadmap import (
     value_iteration,
 )
 from vimiqp.scenario import Scenario
-from vimiqp.trajectory import Trajectory, plan_from_trajectory
+from vimiqp.search.trajectory import Trajectory, plan_from_trajectory
 
 log = logging.getLogger(__name__)
 Progress = Callable[[dict[str, Any]], None]

@@ -22,9 +22,9 @@ import numpy as np
 from shapely.geometry import Point, Polygon
 from shapely.geometry.base import BaseGeometry
 
-from vimiqp import verify_geometry as geo
 from vimiqp.planfile import Plan, Step
-from vimiqp.verify_geometry import PoseLike as PoseLike  # re-exported, as before the split
+from vimiqp.verify import geometry as geo
+from vimiqp.verify.geometry import PoseLike as PoseLike  # re-exported, as before the split
 
 if TYPE_CHECKING:  # only the type: no scenario or geometry code runs here
     from vimiqp.scenario import Scenario

@@ -1,0 +1,57 @@
+"""One scenario into its output folder: what ``vimiqp plan`` does after reading its options.
+
+Plan, verify independently, record the verification in ``stats.verification``, write
+``plan.json`` atomically and draw the pictures (atomically too). Nothing here prints.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from vimiqp.options import PlannerOptions
+from vimiqp.planfile import Plan, write_plan
+from vimiqp.scenario import Scenario
+from vimiqp.verify import Verification, verify_plan
+
+__all__ = ["PlanOutcome", "finish_plan", "plan_to_folder"]
+
+
+@dataclass(frozen=True)
+class PlanOutcome:
+    """One planned scenario: the plan (with ``stats.verification``), its check and file."""
+
+    plan: Plan
+    verification: Verification
+    path: Path
+
+
+def plan_to_folder(scenario: Scenario, options: PlannerOptions, folder: Path, render: bool,
+                   progress: Callable[[dict[str, Any]], None] | None = None) -> PlanOutcome:
+    """Plan, verify, write ``folder/plan.json`` (atomically) and, if ``render``, the
+    storyboard ``plan.png`` and animation ``plan.gif`` (both atomic too)."""
+    from vimiqp.search.forward import plan as run_planner  # pyomo loads only when planning
+
+    result = run_planner(scenario, options, np.random.default_rng(options.seed), progress)
+    return finish_plan(result, scenario, folder, render)
+
+
+def finish_plan(result: Plan, scenario: Scenario, folder: Path, render: bool) -> PlanOutcome:
+    """Verify a plan, write ``folder/plan.json`` (atomically) and, if ``render``, draw
+    ``plan.png`` and ``plan.gif``."""
+    verification = verify_plan(result, scenario)
+    result = dataclasses.replace(result, stats=result.stats | {
+        "verification": verification.as_dict()})
+    path = write_plan(result, folder / "plan.json")
+    if render:
+        from vimiqp.render.animation import draw_animation  # matplotlib only when drawing
+        from vimiqp.render.plan import draw_storyboard
+
+        draw_storyboard(result, folder / "plan.png")
+        draw_animation(result, folder / "plan.gif")
+    return PlanOutcome(result, verification, path)
