@@ -80,7 +80,7 @@ def test_non_convex_object_uses_its_outline_not_its_hull():
 def test_slice_angles_add_start_and_goal_once():
     options = PlannerOptions(slices=7)
     start, goal = Pose(0.5, 0.25, 0.1), Pose(0.5, 0.25, math.pi / 2 - 1e-12)
-    angles = slice_angles(box_scenario(RECT, start=start, goal=goal, planner=options))
+    angles = slice_angles(box_scenario(RECT, start=start, goal=goal, planner=options), options)
     assert len(angles) == 8
     assert 0.1 in angles and list(angles) == sorted(angles)
     assert math.pi / 2 - 1e-12 in angles and math.pi / 2 not in angles  # snapped to the goal
@@ -88,7 +88,7 @@ def test_slice_angles_add_start_and_goal_once():
 
 def test_slice_angles_snap_to_a_goal_given_in_degrees():
     goal = Pose(0.5, 0.25, math.radians(-60))  # not bit-equal to -pi/2 + pi/6
-    angles = slice_angles(box_scenario(RECT, goal=goal, planner=PlannerOptions(slices=7)))
+    angles = slice_angles(box_scenario(RECT, goal=goal), PlannerOptions(slices=7))
     assert len(angles) == 7 and goal.theta in angles
 
 

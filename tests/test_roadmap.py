@@ -34,6 +34,11 @@ CORRIDOR = ((1, 0), (1, 1), (0.25, 1), (0, 0.6), (-0.25, 1), (-1, 1), (-1, 0), (
             (0, 0.4), (0.25, 0))
 
 
+def _roadmap(sc: Scenario) -> Roadmap:
+    """The roadmap with the scenario's own planner options."""
+    return build_roadmap(sc, sc.planner)
+
+
 def scenario(vertices, boundary, start, goal, obstacles=(), slices=7) -> Scenario:
     env = Environment(tuple(map(tuple, boundary)), tuple(obstacles))
     return Scenario("t", "sagittal", ObjectShape(tuple(vertices)), env, Pose(*start),
@@ -77,7 +82,7 @@ def test_distance_counts_rotation_as_arc_length():
 
 def test_square_in_an_empty_box_has_one_region_per_slice():
     boundary = ((0, 0), (1, 0), (1, 0.5), (0, 0.5))
-    roadmap = build_roadmap(scenario(SQUARE, boundary, (0.2, 0.1, 0), (0.8, 0.1, math.pi / 2)))
+    roadmap = _roadmap(scenario(SQUARE, boundary, (0.2, 0.1, 0), (0.8, 0.1, math.pi / 2)))
     assert [len(s.regions) for s in roadmap.slices] == [1] * 7
     assert roadmap.edges == tuple((k, k + 1) for k in range(6))  # a chain of slices
     values = value_iteration(roadmap)
@@ -93,7 +98,7 @@ def test_regions_are_convex_inside_cfree_and_cover_it():
     ell = ((0.0, 0.0), (0.3, 0.0), (0.3, 0.1), (0.1, 0.1), (0.1, 0.3), (0.0, 0.3))
     boundary = ((0, 0), (2, 0), (2, 1), (0, 1))
     obstacle = ((0.8, 0.3), (1.2, 0.3), (1.2, 0.5), (0.8, 0.5))
-    roadmap = build_roadmap(scenario(ell, boundary, (0.2, 0.0, 0), (1.5, 0.0, 0), [obstacle]))
+    roadmap = _roadmap(scenario(ell, boundary, (0.2, 0.0, 0), (1.5, 0.0, 0), [obstacle]))
     for s in roadmap.slices:
         pieces = [roadmap.regions[i].polygon for i in s.regions]
         assert sum(p.area for p in pieces) == pytest.approx(s.free.area, rel=1e-9)
@@ -111,7 +116,7 @@ def test_regions_are_convex_inside_cfree_and_cover_it():
 
 def test_corridor_rectangle_must_lie_down_to_pass():
     sc = scenario(CORRIDOR_RECT, CORRIDOR, (-0.5, 0.5, 0), (0.5, 0.5, 0))
-    roadmap = build_roadmap(sc)
+    roadmap = _roadmap(sc)
     values = value_iteration(roadmap)
     upright = roadmap.slices[3]
     assert upright.theta == 0.0 and upright.free.geom_type == "MultiPolygon"  # two rooms
@@ -127,7 +132,7 @@ def test_corridor_rectangle_must_lie_down_to_pass():
 def test_wall_splitting_the_box_is_unreachable_with_a_message():
     boundary = ((0, 0), (2, 0), (2, 1), (0, 1))
     wall = ((0.95, 0.0), (1.05, 0.0), (1.05, 1.0), (0.95, 1.0))
-    roadmap = build_roadmap(scenario(SQUARE, boundary, (0.5, 0.1, 0), (1.5, 0.1, 0), [wall]))
+    roadmap = _roadmap(scenario(SQUARE, boundary, (0.5, 0.1, 0), (1.5, 0.1, 0), [wall]))
     values = value_iteration(roadmap)
     assert not values.reachable
     assert math.isinf(values.node_value[roadmap.start_region])
@@ -139,7 +144,7 @@ def test_wall_splitting_the_box_is_unreachable_with_a_message():
 
 def test_goal_at_minus_60_degrees_is_located_in_its_slice():
     boundary = ((0, 0), (1, 0), (1, 0.5), (0, 0.5))
-    roadmap = build_roadmap(scenario(SQUARE, boundary, (0.2, 0.2, 0),
+    roadmap = _roadmap(scenario(SQUARE, boundary, (0.2, 0.2, 0),
                                      (0.8, 0.2, math.radians(-60))))
     assert len(roadmap.slices) == 7
     assert roadmap.regions[roadmap.goal_region].theta == math.radians(-60)
@@ -148,7 +153,7 @@ def test_goal_at_minus_60_degrees_is_located_in_its_slice():
 def test_pose_in_the_wall_is_a_geometry_error_naming_pose_and_slice():
     boundary = ((0, 0), (1, 0), (1, 0.5), (0, 0.5))
     with pytest.raises(GeometryError, match=r"start pose \(0\.5 m, 0\.05 m, 0 deg\).*0 deg"):
-        build_roadmap(scenario(SQUARE, boundary, (0.5, 0.05, 0), (0.5, 0.1, 0)))
+        _roadmap(scenario(SQUARE, boundary, (0.5, 0.05, 0), (0.5, 0.1, 0)))
 
 
 def test_start_region_is_located_with_the_largest_margin():
@@ -156,7 +161,7 @@ def test_start_region_is_located_with_the_largest_margin():
     obstacle = ((0.8, 0.3), (1.2, 0.3), (1.2, 0.5), (0.8, 0.5))
     touching_ceiling = 1.0 - 0.1 * (math.cos(0.3) + math.sin(0.3))
     sc = scenario(SQUARE, boundary, (0.1, 0.1, 0), (1.0, touching_ceiling, 0.3), [obstacle])
-    roadmap = build_roadmap(sc)
+    roadmap = _roadmap(sc)
     start = roadmap.regions[roadmap.start_region]
     goal = roadmap.regions[roadmap.goal_region]
     assert start.theta == 0.0 and goal.theta == 0.3  # the goal got its own slice
@@ -167,7 +172,7 @@ def test_start_region_is_located_with_the_largest_margin():
 def test_pose_near_a_shared_edge_goes_to_the_region_holding_it_deepest():
     boundary = ((0, 0), (2, 0), (2, 1), (0, 1))
     obstacle = ((0.8, 0.3), (1.2, 0.3), (1.2, 0.5), (0.8, 0.5))
-    base = build_roadmap(scenario(SQUARE, boundary, (0.1, 0.1, 0), (1.9, 0.9, 0), [obstacle]))
+    base = _roadmap(scenario(SQUARE, boundary, (0.1, 0.1, 0), (1.9, 0.9, 0), [obstacle]))
     i, j = next((a, b) for a, b in base.edges
                 if base.regions[a].theta == 0.0 and base.regions[b].theta == 0.0)
     shared = base.regions[i].polygon.intersection(base.regions[j].polygon)
@@ -175,7 +180,7 @@ def test_pose_near_a_shared_edge_goes_to_the_region_holding_it_deepest():
     inside_j = base.regions[j].polygon.centroid
     step = np.array([inside_j.x - mid.x, inside_j.y - mid.y])
     x, y = np.array([mid.x, mid.y]) + 1e-7 * step / np.linalg.norm(step)  # 1e-7 m into j
-    roadmap = build_roadmap(scenario(SQUARE, boundary, (x, y, 0), (1.9, 0.9, 0), [obstacle]))
+    roadmap = _roadmap(scenario(SQUARE, boundary, (x, y, 0), (1.9, 0.9, 0), [obstacle]))
     assert base.regions[i].polygon.distance(Point(x, y)) <= 1e-6  # i holds it within tolerance
     assert roadmap.start_region == j  # but j holds it with the larger margin
 
@@ -185,7 +190,7 @@ def test_paper_scenarios_connect_start_and_goal(name):
     path = SCENARIOS / f"{name}.yaml"
     if not path.exists():
         pytest.skip(f"{path.name} not written yet")
-    roadmap = build_roadmap(load_scenario(path))
+    roadmap = _roadmap(load_scenario(path))
     values = value_iteration(roadmap)
     assert values.reachable, values.message
     region_path = best_region_path(roadmap, values)

@@ -23,7 +23,7 @@ def roadmap(file: str, as_json: bool, out: str | None) -> None:
     """Build the roadmap of the scenario FILE, print its size and best region path, and
     write OUT/NAME/roadmap.png. Exit 1 if the start cannot reach the goal, 2 on bad input."""
     scenario = load_scenario(file)
-    graph = build_roadmap(scenario)
+    graph = build_roadmap(scenario, scenario.planner)
     values = value_iteration(graph)
     picture = draw_roadmap(scenario, graph, values, output_dir(out, scenario.name) / "roadmap.png")
     summary = _summary(scenario.name, graph, values) | {"picture": str(picture)}

@@ -35,6 +35,7 @@ from shapely.geometry.base import BaseGeometry
 from vimiqp.geometry.collision import free_space
 from vimiqp.geometry.polygons import rotation
 from vimiqp.geometry.regions import MIN_PIECE_AREA, convex_pieces, polygons_of
+from vimiqp.options import PlannerOptions
 from vimiqp.scenario import ObjectShape, Scenario
 
 ANGLE_MATCH = 1e-9  # radians: a start/goal orientation this close to a slice is that slice
@@ -53,14 +54,14 @@ class CSpaceParts:
     region: Polygon
 
 
-def slice_angles(scenario: Scenario) -> tuple[float, ...]:
+def slice_angles(scenario: Scenario, options: PlannerOptions) -> tuple[float, ...]:
     """The regular slices plus the exact start and goal orientations (radians, sorted).
 
     Start and goal get their own slice, so that they can be located in a region of
     exactly their orientation. A regular slice within 1e-9 rad of one is replaced by the
     pose's exact angle: ``-pi/2 + 2 * pi/6`` is not ``radians(-30)`` in floating point.
     """
-    angles = list(scenario.planner.slice_angles())
+    angles = list(options.slice_angles())
     for theta in (scenario.start.theta, scenario.goal.theta):
         near = [k for k, a in enumerate(angles) if abs(theta - a) <= ANGLE_MATCH]
         if near:

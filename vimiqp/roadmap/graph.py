@@ -28,6 +28,7 @@ from shapely.geometry.base import BaseGeometry
 from vimiqp.errors import GeometryError
 from vimiqp.geometry.cfree import cfree_from_parts, cspace_parts, slice_angles
 from vimiqp.geometry.regions import convex_pieces
+from vimiqp.options import PlannerOptions
 from vimiqp.scenario import Pose, Scenario
 
 log = logging.getLogger(__name__)
@@ -70,7 +71,7 @@ class Roadmap:
     rotation_scale: float  # metres per radian used by the distance
 
 
-def build_roadmap(scenario: Scenario) -> Roadmap:
+def build_roadmap(scenario: Scenario, options: PlannerOptions) -> Roadmap:
     """Slice C-free, cut the slices into convex regions, link them, locate start and goal.
 
     Raises GeometryError if the start or goal position is in no region of its own slice.
@@ -78,7 +79,7 @@ def build_roadmap(scenario: Scenario) -> Roadmap:
     parts = cspace_parts(scenario)
     slices: list[Slice] = []
     regions: list[Region] = []
-    for k, theta in enumerate(slice_angles(scenario)):
+    for k, theta in enumerate(slice_angles(scenario, options)):
         free = cfree_from_parts(parts, theta)
         first = len(regions)
         for polygon in convex_pieces(free):
@@ -86,7 +87,7 @@ def build_roadmap(scenario: Scenario) -> Roadmap:
             regions.append(Region(len(regions), k, theta, polygon, (c.x, c.y)))
         slices.append(Slice(k, theta, free, tuple(range(first, len(regions)))))
     edges = sorted(set(_edges_within(slices, regions)) | set(_edges_across(slices, regions)))
-    tol = scenario.planner.touch_tolerance
+    tol = options.touch_tolerance
     roadmap = Roadmap(
         slices=tuple(slices), regions=tuple(regions), edges=tuple(edges),
         neighbours=_neighbour_lists(len(regions), edges),

@@ -119,7 +119,7 @@ def roadmap_path_poses(scenario: Scenario) -> tuple[Pose3, ...]:
     angles, then the goal (m, m, rad); () if the goal is unreachable."""
     from vimiqp.roadmap import best_region_path, build_roadmap, value_iteration
 
-    roadmap = build_roadmap(scenario)
+    roadmap = build_roadmap(scenario, scenario.planner)
     path = best_region_path(roadmap, value_iteration(roadmap))
     if not path:
         return ()
