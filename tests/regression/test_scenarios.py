@@ -22,7 +22,7 @@ from vimiqp.runs.batch import BatchRow
 from vimiqp.scenario.reader import load_scenario
 from vimiqp.verify import verify_plan
 
-from .update_baseline import BASELINE, FORMAT, run, scenario_files
+from .update_baseline import BASELINE, FORMAT, environment, run, scenario_files
 
 pytestmark = pytest.mark.slow
 
@@ -46,6 +46,14 @@ def outcomes(tmp_path_factory: pytest.TempPathFactory) -> dict[str, BatchRow]:
 def test_every_scenario_has_a_baseline() -> None:
     """A new scenario file must come with its baseline entry (make regression-update)."""
     assert sorted(f.stem for f in scenario_files()) == sorted(_baseline()["scenarios"])
+
+
+def test_environment_matches_the_baseline() -> None:
+    """Plans are compared only with the versions they were made with: run ``make install``
+    (constraints.txt) to get them, or ``make upgrade`` to move the pins and the baseline."""
+    recorded = _baseline()["environment"]
+    found = environment()
+    assert {k: found.get(k) for k in recorded} == recorded
 
 
 def _within(found: float, expected: float, tol: dict[str, float]) -> bool:

@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import argparse
 import logging
+import platform
 import sys
+from importlib.metadata import version
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -37,6 +39,17 @@ TOLERANCES: dict[str, dict[str, float]] = {
     "cto_calls": {"rel": 0.5, "abs": 10},
     "objective": {"rel": 0.5, "abs": 1e-3},
 }
+
+
+# The packages whose versions decide a plan: the baseline records them and the test refuses
+# to compare plans made with other versions (a new pyomo changed the corridor's path).
+PINNED_PACKAGES = ("pyomo", "highspy", "numpy", "scipy", "shapely")
+
+
+def environment() -> dict[str, str]:
+    """The Python and package versions of this run (constraints.txt pins them)."""
+    return {"python": ".".join(platform.python_version_tuple()[:2]),
+            **{name: version(name) for name in PINNED_PACKAGES}}
 
 
 def scenario_files() -> list[Path]:
@@ -71,8 +84,8 @@ def baseline_from_rows(files: list[Path], rows: list[BatchRow]) -> dict[str, Any
             entry["time_limit_s"] = TIMEOUT_LIMIT_S if r.status == "timeout" \
                 else DISCOVERY_LIMIT_S
         entries[f.stem] = entry
-    return {"format": FORMAT, "seed": SEED, "workers": WORKERS, "tolerances": TOLERANCES,
-            "scenarios": entries}
+    return {"format": FORMAT, "seed": SEED, "workers": WORKERS, "environment": environment(),
+            "tolerances": TOLERANCES, "scenarios": entries}
 
 
 def main(argv: list[str] | None = None) -> int:
