@@ -16,8 +16,8 @@ import argparse
 import logging
 import platform
 import sys
-from importlib.metadata import version
 import tempfile
+from importlib.metadata import version
 from pathlib import Path
 from typing import Any
 
