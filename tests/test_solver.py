@@ -32,7 +32,7 @@ def test_time_limit_is_per_solve_not_per_session() -> None:
     own time (it used to stop at once after a long first solve)."""
     options = PlannerOptions(mccormick_segments=1)
     problem = build_problem(_scenario(), _carry(40), options)
-    model = build_model(problem)
+    model = build_model(problem).model
     session = SolverSession(model)
     first = session.solve(time_limit=1.0, rel_gap=1e-9)
     assert first.seconds >= 0.9 or first.status == "optimal"
@@ -47,7 +47,7 @@ def test_warm_start_gives_a_short_solve_its_incumbent() -> None:
     """The outer approximation restores its best solution after other solves and offers
     it to the next master: HiGHS must start from it (cold, it finds none in 0.3 s)."""
     problem = build_problem(_scenario(), _carry(20), PlannerOptions(mccormick_segments=1))
-    model = build_model(problem)
+    model = build_model(problem).model
     session = SolverSession(model)
     _pin_facets(model, (0, 2))  # pinched top and bottom: feasible
     assert session.solve(time_limit=5.0).has_solution

@@ -3,8 +3,9 @@
 HiGHS is used through Pyomo's persistent interface (``pyomo.contrib.solver``), so
 that an outer-approximation loop can add cuts, fix binaries and swap objectives
 without rebuilding. Any other Pyomo MILP solver a user has installed (gurobi,
-cplex, scip, cbc, ...) works through ``pyo.SolverFactory``. Infeasible and
-time-limit are results (``SolveOutcome.status``); a missing or crashed solver raises
+cplex, scip, cbc, ...) works through ``pyo.SolverFactory``. Infeasible, time-limit
+and a solver's own "solve error" (it ran, and ended without a solution for a reason other
+than these) are results (``SolveOutcome.status``); a missing or crashed solver raises
 ``SolverError``.
 """
 
@@ -26,7 +27,7 @@ from vimiqp.errors import SolverError
 
 log = logging.getLogger(__name__)
 
-Status = Literal["optimal", "feasible", "infeasible", "time_limit"]
+Status = Literal["optimal", "feasible", "infeasible", "time_limit", "error"]
 
 # Measured on the contact optimisation (docs/performance.md): a small cut pool keeps HiGHS
 # from spending its time in root-node separation on these short-lived feasibility MILPs.
@@ -37,14 +38,19 @@ HIGHS_OPTIONS: dict[str, Any] = {"mip_pool_soft_limit": 500, "threads": 1, "outp
                                  "qp_iteration_limit": 10000, "random_seed": 0}
 
 
+_Ending = tuple[Status, float | None, float | None, str]  # status, objective, bound, reason
+
+
 @dataclass(frozen=True)
 class SolveOutcome:
-    """How one solve ended. ``bound`` is the proven bound on the objective (minimising)."""
+    """How one solve ended. ``bound`` is the proven bound on the objective (minimising);
+    ``reason`` names the solver's termination when the status is "error"."""
 
     status: Status
     objective: float | None
     bound: float | None
     seconds: float
+    reason: str = ""
 
     @property
     def has_solution(self) -> bool:
@@ -86,10 +92,9 @@ class SolverSession:
         except Exception as exc:  # a crashed solver is an error, not a result
             raise SolverError(f"{self.name} failed: {exc}") from exc
         seconds = time.perf_counter() - start
-        return SolveOutcome(outcome[0], outcome[1], outcome[2], seconds)
+        return SolveOutcome(outcome[0], outcome[1], outcome[2], seconds, outcome[3])
 
-    def _solve_highs(self, time_limit: float, rel_gap: float
-                     ) -> tuple[Status, float | None, float | None]:
+    def _solve_highs(self, time_limit: float, rel_gap: float) -> _Ending:
         from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
 
         self._drop_stale_hessian()
@@ -108,16 +113,18 @@ class SolverSession:
         bound = _finite(res.objective_bound)
         objective = _finite(res.incumbent_objective)
         if tc == TerminationCondition.convergenceCriteriaSatisfied and has:
-            return "optimal", objective, bound
+            return "optimal", objective, bound, ""
         if tc in (TerminationCondition.provenInfeasible,
                   TerminationCondition.infeasibleOrUnbounded):
-            return "infeasible", None, None
+            return "infeasible", None, None, ""
         if tc in (TerminationCondition.maxTimeLimit, TerminationCondition.iterationLimit,
                   TerminationCondition.interrupted):
-            return ("feasible" if has else "time_limit"), objective, bound
+            return ("feasible" if has else "time_limit"), objective, bound, ""
         if has:
-            return "feasible", objective, bound
-        raise SolverError(f"highs ended with {tc.name}")
+            return "feasible", objective, bound, ""
+        # HiGHS's "Solve error" (and any other ending without a solution): the caller
+        # decides what to try next (cf. ERGO-Code/HiGHS#2973 for its active-set QP solver).
+        return "error", None, None, f"highs ended with {tc.name}"
 
     def _offer_start(self) -> None:
         """Hand the model's values to HiGHS as a MIP start at its next run."""
@@ -138,8 +145,7 @@ class SolverSession:
                               np.zeros(dim, dtype=np.int32), np.zeros(0, dtype=np.int32),
                               np.zeros(0, dtype=np.double))
 
-    def _solve_legacy(self, time_limit: float, rel_gap: float
-                      ) -> tuple[Status, float | None, float | None]:
+    def _solve_legacy(self, time_limit: float, rel_gap: float) -> _Ending:
         options = {"gurobi": {"TimeLimit": time_limit, "MIPGap": rel_gap},
                    "cplex": {"timelimit": time_limit, "mipgap": rel_gap},
                    "scip": {"limits/time": time_limit, "limits/gap": rel_gap},
@@ -147,19 +153,19 @@ class SolverSession:
         res = self._solver.solve(self.model, options=options, load_solutions=False)
         tc = res.solver.termination_condition
         if tc in (LegacyTC.infeasible, LegacyTC.infeasibleOrUnbounded):
-            return "infeasible", None, None
+            return "infeasible", None, None, ""
         has = len(res.solution) > 0
         if has:
             self.model.solutions.load_from(res)
         obj = _finite(pyo.value(_objective(self.model))) if has else None
         bound = _finite(getattr(res.problem, "lower_bound", None))
         if tc == LegacyTC.optimal:
-            return "optimal", obj, bound if bound is not None else obj
+            return "optimal", obj, bound if bound is not None else obj, ""
         if tc in (LegacyTC.maxTimeLimit, LegacyTC.maxIterations):
-            return ("feasible" if has else "time_limit"), obj, bound
+            return ("feasible" if has else "time_limit"), obj, bound, ""
         if has:
-            return "feasible", obj, bound
-        raise SolverError(f"{self.name} ended with {tc}")
+            return "feasible", obj, bound, ""
+        return "error", None, None, f"{self.name} ended with {tc}"
 
 
 def _objective(model: pyo.ConcreteModel) -> Any:

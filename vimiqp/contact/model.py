@@ -17,11 +17,13 @@ import numpy as np
 import pyomo.environ as pyo
 
 from vimiqp.contact.freespace import HalfPlanes
+from vimiqp.contact.handles import ModelHandles
 from vimiqp.contact.problem import CtoProblem
 
 
-def build_model(problem: CtoProblem) -> pyo.ConcreteModel:
-    """The full mixed-integer model of ``problem`` (feasibility, or with the cost J)."""
+def build_model(problem: CtoProblem) -> ModelHandles:
+    """The full mixed-integer model of ``problem`` (feasibility, or with the cost J), with
+    handles on the groups that the solve loops edit."""
     m = pyo.ConcreteModel(name="cto")
     add_finger_variables(m, problem)
     add_finger_contact(m, problem)
@@ -35,7 +37,7 @@ def build_model(problem: CtoProblem) -> pyo.ConcreteModel:
         add_cost(m, problem)
     else:
         m.objective = pyo.Objective(expr=0.0)
-    return m
+    return ModelHandles.of(m)
 
 
 def add_finger_variables(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803

@@ -15,38 +15,35 @@ from __future__ import annotations
 
 import logging
 import time
+from contextlib import AbstractContextManager
 from dataclasses import dataclass, field, replace
 from typing import Literal
 
 import numpy as np
 import pyomo.environ as pyo
 
+from vimiqp.contact.convex import cost_value, solve_qp, time_left
 from vimiqp.contact.decode import ContactSolution, decode, residuals
-from vimiqp.contact.grasps import Grasp, grasp_schedules
-from vimiqp.contact.model import build_model
-from vimiqp.contact.polish import (
-    Pinned,
+from vimiqp.contact.edits import (
     Snapshot,
-    add_cuts,
-    add_cuts_here,
-    cost_value,
-    fix,
-    free_binaries,
-    pin,
-    polish,
-    restore_linear_objective,
+    keep_tangent_cuts,
+    keep_tangent_cuts_here,
+    objective,
+    pinned,
+    pinned_here,
     restore_values,
-    set_quadratic_objective,
     snapshot,
-    solve_qp,
-    unfix,
 )
+from vimiqp.contact.grasps import Grasp, grasp_schedules
+from vimiqp.contact.handles import ModelHandles
+from vimiqp.contact.model import build_model
+from vimiqp.contact.polish import polish
 from vimiqp.contact.problem import CtoProblem
 from vimiqp.solver import SolveOutcome, SolverSession, model_size
 
 log = logging.getLogger(__name__)
 
-CtoStatus = Literal["feasible", "infeasible", "time_limit"]
+CtoStatus = Literal["feasible", "infeasible", "time_limit", "error"]
 POLISH_SHARE = 0.15  # of a cost call's time, kept for the exact polish after the OA loop
 
 
@@ -121,95 +118,113 @@ class _Built:
 def _solve_once(problem: CtoProblem, deadline: float, solver: str,
                 grasps: tuple[Grasp, ...] = ()) -> CtoResult:
     start = time.perf_counter()
-    m = build_model(problem)
-    built = _Built(start, time.perf_counter() - start, model_size(m))
-    session = SolverSession(m, solver)
+    h = build_model(problem)
+    built = _Built(start, time.perf_counter() - start, model_size(h.model))
+    session = SolverSession(h.model, solver)
     if problem.with_cost:
         # A share of the time is kept for the polish: a cost call that runs out of time
         # should still return exact torques.
         oa_deadline = deadline - POLISH_SHARE * (deadline - time.perf_counter())
-        outcome, bound, pool = _outer_approximation(m, problem, session, oa_deadline, grasps)
+        outcome, bound, pool = _outer_approximation(h, problem, session, oa_deadline, grasps)
     else:
-        held = _solve_by_grasp(m, problem, session, deadline, grasps, built)
+        held = _solve_by_grasp(h, problem, session, deadline, grasps, built)
         if held is not None:
             return held
         outcome = session.solve(deadline - time.perf_counter(), rel_gap=1.0)
         bound, pool = (0.0 if outcome.has_solution else None), []
     if not outcome.has_solution:
-        status: CtoStatus = "infeasible" if outcome.status == "infeasible" else "time_limit"
-        return CtoResult(status, None, solve_time=built.solve_time(),
+        return CtoResult(_failed_status(outcome), None, solve_time=built.solve_time(),
                          build_time=built.build_time, size=built.size)
-    envelope = residuals(problem, decode(m, problem))[1]
-    polished = problem.options.exact_polish and polish(m, problem, session, deadline)
-    for _, values in pool[1:] if problem.options.exact_polish else ():
-        # The cheapest schedule may admit no exact torques (one finger handing the weight
-        # to the other, which only the envelope allows); the next cheapest may.
-        if polished or time.perf_counter() >= deadline:
+    envelope = residuals(problem, decode(h.model, problem))[1]
+    polished = problem.options.exact_polish and _polish_pool(h, problem, session, deadline,
+                                                            pool)
+    objective_value = cost_value(h) if problem.with_cost else 0.0
+    return _result(h, problem, built, envelope, polished, objective_value, bound)
+
+
+def _failed_status(outcome: SolveOutcome) -> CtoStatus:
+    """A call without a solution: proved infeasible, a solver error, or out of time."""
+    if outcome.status == "infeasible":
+        return "infeasible"
+    if outcome.status == "error":
+        log.warning("contact optimisation: %s", outcome.reason)
+        return "error"
+    return "time_limit"
+
+
+def _polish_pool(h: ModelHandles, P: CtoProblem, session: SolverSession,  # noqa: N803
+                 deadline: float, pool: Pool) -> bool:
+    """Polish the loaded solution, then each next cheapest of ``pool`` until one polishes
+    (it is then loaded) or time runs out: the cheapest schedule may admit no exact
+    torques (one finger handing the weight to the other, which only the envelope
+    allows); the next cheapest may."""
+    if polish(h, P, session, deadline):
+        return True
+    for _, values in pool[1:]:
+        if time.perf_counter() >= deadline:
             break
-        restore_values(m, values)
-        polished = polish(m, problem, session, deadline)
-    objective = cost_value(m, problem) if problem.with_cost else 0.0
-    return _result(m, problem, built, envelope, polished, objective, bound)
+        restore_values(h, values)
+        if polish(h, P, session, deadline):
+            return True
+    return False
 
 
-def _solve_by_grasp(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+def _solve_by_grasp(h: ModelHandles, P: CtoProblem, session: SolverSession,  # noqa: N803
                     deadline: float, grasps: tuple[Grasp, ...], built: _Built
                     ) -> CtoResult | None:
     """The first of ``grasps`` that solves and polishes, as the call's result."""
     for grasp in grasps:
         if time.perf_counter() >= deadline:
             break
-        envelope = _try_grasp(m, P, session, deadline, grasp)
+        envelope = _try_grasp(h, P, session, deadline, grasp)
         if envelope is not None:
             log.debug("constant grasp %s solved and polished", grasp.facets)
-            return replace(_result(m, P, built, envelope, True, 0.0, 0.0), grasp=grasp.facets)
+            return replace(_result(h, P, built, envelope, True, 0.0, 0.0), grasp=grasp.facets)
     return None
 
 
-def _result(m: pyo.ConcreteModel, P: CtoProblem, built: _Built, envelope: float,  # noqa: N803
-            polished: bool, objective: float, bound: float | None) -> CtoResult:
-    """A feasible result from the solution loaded in ``m``, with its exact residuals."""
-    sol = decode(m, P)
+def _result(h: ModelHandles, P: CtoProblem, built: _Built, envelope: float,  # noqa: N803
+            polished: bool, objective_value: float, bound: float | None) -> CtoResult:
+    """A feasible result from the solution loaded in the model, with its exact residuals."""
+    sol = decode(h.model, P)
     force_res, torque_res = residuals(P, sol)
-    return CtoResult("feasible", sol, objective, bound, _relative_gap(objective, bound),
+    return CtoResult("feasible", sol, objective_value, bound,
+                     _relative_gap(objective_value, bound),
                      build_time=built.build_time, solve_time=built.solve_time(),
                      size=built.size, envelope_torque_residual=envelope,
                      torque_residual=torque_res, force_residual=force_res, polished=polished)
 
 
-def _try_grasp(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+def _try_grasp(h: ModelHandles, P: CtoProblem, session: SolverSession,  # noqa: N803
                deadline: float, grasp: Grasp) -> float | None:
     """Solve with ``grasp`` pinned and polish; the envelope's torque residual if both
     succeed (the exact solution is then loaded), else None."""
-    pinned = _pin_grasp(m, grasp)
-    try:
-        outcome = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1.0)
+    with _grasp_pinned(h, grasp):
+        outcome = session.solve(time_left(deadline), rel_gap=1.0)
         if not outcome.has_solution:
             return None
-        envelope = residuals(P, decode(m, P))[1]
-        return envelope if polish(m, P, session, deadline) else None
-    finally:
-        unfix(pinned, integral=False)
+        envelope = residuals(P, decode(h.model, P))[1]
+        return envelope if polish(h, P, session, deadline) else None
 
 
-def _pin_grasp(m: pyo.ConcreteModel, grasp: Grasp) -> Pinned:
-    """Pin the facet binaries T to ``grasp`` at every step (undo with ``unfix``)."""
-    held = dict(zip(m.C, grasp.facets, strict=True))
-    keys = list(m.T.keys())
-    return pin([m.T[key] for key in keys], [1.0 if key[1] == held[key[0]] else 0.0
-                                            for key in keys])
+def _grasp_pinned(h: ModelHandles, grasp: Grasp) -> AbstractContextManager[None]:
+    """The facet binaries T pinned to ``grasp`` at every step (restored on exit)."""
+    held = dict(zip(h.model.C, grasp.facets, strict=True))
+    keys = list(h.facet_binary.keys())
+    return pinned([h.facet_binary[key] for key in keys],
+                  [1.0 if key[1] == held[key[0]] else 0.0 for key in keys])
 
 
-def _relative_gap(objective: float | None, bound: float | None) -> float | None:
-    if objective is None or bound is None:
+def _relative_gap(objective_value: float | None, bound: float | None) -> float | None:
+    if objective_value is None or bound is None:
         return None
-    return max(objective - bound, 0.0) / max(abs(objective), 1e-6)
+    return max(objective_value - bound, 0.0) / max(abs(objective_value), 1e-6)
 
 
 Pool = list[tuple[float, Snapshot]]  # (true J, solution) of schedules with a QP solution
 
 
-def _outer_approximation(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
+def _outer_approximation(h: ModelHandles, P: CtoProblem, session: SolverSession,  # noqa: N803
                          deadline: float, grasps: tuple[Grasp, ...] = ()
                          ) -> tuple[SolveOutcome, float | None, Pool]:
     """Convex MIQP by outer approximation: the best outcome, the lower bound, and every
@@ -218,39 +233,48 @@ def _outer_approximation(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSes
     The constant grasps' QPs, or a feasibility MILP's, give the first upper bounds and
     cut points, so the first master is already tight (and an infeasible call is proved
     at the price of a feasibility solve); each master starts from the best so far."""
-    scale = np.array([1.0 if m.q_weight[i] == P.options.weight_force else 10.0 for i in m.Q])
+    cost = h.the_cost()
+    scale = np.array([1.0 if cost.weight[i] == P.options.weight_force else 10.0
+                      for i in h.model.Q])
     for sign in (-1.0, 1.0):
-        add_cuts(m, sign * scale)
-    binaries = free_binaries(m)
-    pool = _grasp_pool(m, P, session, deadline, grasps, binaries)
+        keep_tangent_cuts(h, sign * scale)
+    binaries = h.free_binaries()
+    pool = _grasp_pool(h, session, deadline, grasps, binaries)
     if not pool:
-        first = _feasible_schedule(m, session, deadline)
+        first = _feasible_schedule(h, session, deadline)
         if not first.has_solution:
             return first, None, []
-        _add_to_pool(pool, *_upper_bound(m, P, session, deadline, binaries))
+        _add_to_pool(pool, *_upper_bound(h, session, deadline, binaries))
+    bound = _master_loop(h, P, session, deadline, binaries, pool)
+    if not pool:
+        return SolveOutcome("time_limit", None, None, 0.0), None, []
+    restore_values(h, pool[0][1])
+    return SolveOutcome("feasible", pool[0][0], bound, 0.0), bound, pool
+
+
+def _master_loop(h: ModelHandles, P: CtoProblem, session: SolverSession,  # noqa: N803
+                 deadline: float, binaries: list[pyo.Var], pool: Pool) -> float | None:
+    """Masters and upper bounds until the gap is at most ``mip_gap``, ``oa_iterations``
+    rounds or the deadline; the best lower bound (``pool`` grows in place)."""
     bound = None
     for _ in range(P.options.oa_iterations):
         if time.perf_counter() >= deadline:
             break
         if pool:
-            restore_values(m, pool[0][1])
-        master = session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1e-5,
-                               warm_start=bool(pool))
+            restore_values(h, pool[0][1])
+        master = session.solve(time_left(deadline), rel_gap=1e-5, warm_start=bool(pool))
         if not master.has_solution:
             break
         if master.bound is not None:  # a master stopped by the clock still has a dual bound
             bound = master.bound if bound is None else max(bound, master.bound)
-        add_cuts_here(m)
-        _add_to_pool(pool, *_upper_bound(m, P, session, deadline, binaries))
+        keep_tangent_cuts_here(h)
+        _add_to_pool(pool, *_upper_bound(h, session, deadline, binaries))
         gap = _relative_gap(pool[0][0], bound) if pool else None
         log.debug("outer approximation: master %s in %.2f s, bound %s, best %s, gap %s",
                   master.status, master.seconds, bound, pool[0][0] if pool else None, gap)
         if gap is not None and gap <= P.options.mip_gap:
             break
-    if not pool:
-        return SolveOutcome("time_limit", None, None, 0.0), None, []
-    restore_values(m, pool[0][1])
-    return SolveOutcome("feasible", pool[0][0], bound, 0.0), bound, pool
+    return bound
 
 
 def _add_to_pool(pool: Pool, value: float, values: Snapshot | None) -> None:
@@ -259,8 +283,8 @@ def _add_to_pool(pool: Pool, value: float, values: Snapshot | None) -> None:
         pool.sort(key=lambda entry: entry[0])
 
 
-def _grasp_pool(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
-                deadline: float, grasps: tuple[Grasp, ...], binaries: list[pyo.Var]) -> Pool:
+def _grasp_pool(h: ModelHandles, session: SolverSession, deadline: float,
+                grasps: tuple[Grasp, ...], binaries: list[pyo.Var]) -> Pool:
     """The QP solutions of the constant grasps that have a schedule, cheapest first:
     upper bounds, and cuts, before the first master."""
     pool: Pool = []
@@ -271,43 +295,28 @@ def _grasp_pool(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # 
         # HiGHS's QP solver can stall on one grasp (seen: 20 s without progress on a
         # squeeze), so none may take more than its share of half the time left.
         until = min(deadline, now + 0.5 * (deadline - now) / (len(grasps) - k))
-        pinned = _pin_grasp(m, grasp)
-        try:
-            if not _feasible_schedule(m, session, until).has_solution:
+        with _grasp_pinned(h, grasp):
+            if not _feasible_schedule(h, session, until).has_solution:
                 continue
-            value, values = _upper_bound(m, P, session, until, binaries)
-        finally:
-            unfix(pinned, integral=False)
+            value, values = _upper_bound(h, session, until, binaries)
         log.debug("grasp %s: J %.6g", grasp.facets, value)
         _add_to_pool(pool, value, values)
     return pool
 
 
-def _feasible_schedule(m: pyo.ConcreteModel, session: SolverSession, deadline: float
+def _feasible_schedule(h: ModelHandles, session: SolverSession, deadline: float
                        ) -> SolveOutcome:
     """Solve the model for feasibility only (the cost switched off)."""
-    m.objective.deactivate()
-    m.feasibility_objective = pyo.Objective(expr=0.0)
-    try:
-        return session.solve(max(deadline - time.perf_counter(), 0.05), rel_gap=1.0)
-    finally:
-        m.del_component(m.feasibility_objective)
-        m.objective.activate()
+    with objective(h, 0.0):
+        return session.solve(time_left(deadline), rel_gap=1.0)
 
 
-def _upper_bound(m: pyo.ConcreteModel, P: CtoProblem, session: SolverSession,  # noqa: N803
-                 deadline: float, binaries: list[pyo.Var]
-                 ) -> tuple[float, Snapshot | None]:
+def _upper_bound(h: ModelHandles, session: SolverSession, deadline: float,
+                 binaries: list[pyo.Var]) -> tuple[float, Snapshot | None]:
     """With the loaded schedule fixed, the convex QP: its true J and a snapshot of its
     solution (inf, None without one); tangent cuts are added at its point."""
-    pinned = fix(binaries, integral=True)
-    set_quadratic_objective(m, P)
-    try:
-        upper = solve_qp(m, P, session, deadline)
-        if not upper.has_solution:
+    with pinned_here(binaries, integral=True):
+        if not solve_qp(h, session, deadline).has_solution:
             return np.inf, None
-        add_cuts_here(m)
-        return cost_value(m, P), snapshot(m)
-    finally:
-        restore_linear_objective(m)
-        unfix(pinned, integral=True)
+        keep_tangent_cuts_here(h)
+        return cost_value(h), snapshot(h)

@@ -256,8 +256,9 @@ def _solve_chunk(search: _Search, first: int, fixed_end: int, stop: int, cost: b
     if _solve_range(search, first, stop, cost):
         return True
     wide = max(0, fixed_end - o.wide_window)
-    return wide < first and o.wide_window > o.window and \
-        _solve_range(search, wide, stop, cost)
+    if wide >= first or o.wide_window <= o.window:
+        return False  # the wider window would free no step that this one did not
+    return _solve_range(search, wide, stop, cost)
 
 
 def _solve_range(search: _Search, first: int, stop: int, cost: bool) -> bool:
