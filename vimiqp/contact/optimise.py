@@ -1,7 +1,8 @@
 """Solve a CTO problem: build, solve (feasibility, or the cost J by outer approximation),
-polish to exact torques (``vimiqp.contact.polish``), decode.
+polish to exact torques (``vimiqp.contact.polish``), decode. The model is changed only
+through ``vimiqp.contact.edits``, whose context managers restore it.
 
-A long feasibility call first tries constant grasps (``vimiqp.contact.schedules``), then
+A long feasibility call first tries constant grasps (``vimiqp.contact.grasps``), then
 the schedule MILP. HiGHS solves MILPs and convex QPs but not MIQPs, so the final call's
 convex MIQP is solved by outer approximation: a MILP master whose squares are epigraph
 variables bounded below by tangent (perspective) cuts gives a lower bound; with its
@@ -74,7 +75,7 @@ def solve_cto(problem: CtoProblem, time_limit: float, solver: str = "highs") -> 
     paper's model infeasible too. Its contact schedule is then polished to exact
     torques; only if that fails is the ``mccormick_segments``-piece model solved.
     A feasibility call of at least ``grasp_min_steps`` steps first tries constant
-    grasps (``vimiqp.contact.schedules``) on the one-piece model: the first that
+    grasps (``vimiqp.contact.grasps``) on the one-piece model: the first that
     solves and polishes is the answer; if none does, the MILP decides as above.
     """
     deadline = time.perf_counter() + time_limit
