@@ -14,7 +14,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from vimiqp.planfile import ContactForce, FingerState, Plan, PlanObject, Step
+from vimiqp.planfile import ContactForce, FingerState, Plan, PlanObject, PlanStats, Step
 
 G = 9.81  # m/s^2
 MASS = 0.1  # kg
@@ -39,7 +39,7 @@ def _plan(name: str, plane: str, boundary: tuple[tuple[float, float], ...],
         friction_finger=friction_finger, friction_environment=0.5,
         friction_ground=friction_ground,
         start=steps[0].pose, goal=steps[-1].pose, steps=steps,
-        stats={"synthetic": True}, node_path=(),
+        stats=PlanStats(extra={"synthetic": True}), node_path=(),
     )
 
 

@@ -18,7 +18,9 @@ def test_vimiqp_keeps_every_import_rule() -> None:
 def test_every_stage_is_a_package() -> None:
     """The layout shows the pipeline: only the shared modules sit at the top."""
     top = sorted(p.stem for p in (ROOT / "vimiqp").glob("*.py") if p.stem != "__init__")
-    assert top == ["constants", "errors", "fileio", "options", "planfile", "solver"]
+    assert top == ["constants", "errors", "fileio", "options", "solver"]
+    # The plan file is shared by every stage too; it grew into a package (model, stats, io).
+    assert (ROOT / "vimiqp" / "planfile" / "__init__.py").is_file()
 
 
 def _package(tmp_path: Path, files: dict[str, str]) -> Path:

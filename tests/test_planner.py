@@ -71,7 +71,8 @@ def test_too_heavy_for_the_fingers_is_infeasible() -> None:
                                 fingers=Fingers(2, 10.0))
     result = plan(heavy, heavy.planner, np.random.default_rng(0))
     assert result.status == "infeasible"
-    assert "contact optimisation infeasible" in result.stats["rejections"]
+    search = result.stats.search
+    assert search is not None and "contact optimisation infeasible" in search.rejections
 
 
 def test_cli_plan_writes_a_plan_and_exit_status(tmp_path, slide_plan) -> None:

@@ -21,7 +21,7 @@ from PIL import Image
 
 from vimiqp.cli.main import cli
 from vimiqp.geometry.polygons import rotation, to_world
-from vimiqp.planfile import ContactForce, FingerState, Plan, PlanObject, Step, write_plan
+from vimiqp.planfile import ContactForce, FingerState, Plan, PlanObject, PlanStats, Step, write_plan
 from vimiqp.render import style
 from vimiqp.render.animation import draw_animation, frame_state, frame_times
 from vimiqp.render.plan import contact_switches, draw_storyboard, key_frames
@@ -71,7 +71,7 @@ def pivot_plan(n: int = 40) -> Plan:
         boundary=FLOOR_WORLD, obstacles=(((0.45, 0.0), (0.6, 0.0), (0.6, 0.15), (0.45, 0.15)),),
         friction_finger=0.5, friction_environment=0.3, friction_ground=None,
         start=steps[0].pose, goal=steps[-1].pose, steps=tuple(steps),
-        stats={"planning_time_s": 0.42},
+        stats=PlanStats(planning_time_s=0.42),
     )
 
 
@@ -94,7 +94,7 @@ def t_push_plan(n: int = 25) -> Plan:
 
 def unsolved_plan() -> Plan:
     plan = pivot_plan(8)
-    return dataclasses.replace(plan, status="no_path", steps=(), stats={},
+    return dataclasses.replace(plan, status="no_path", steps=(), stats=PlanStats(),
                                message="the roadmap has no path from the start to the goal")
 
 

@@ -11,7 +11,7 @@ from rich.live import Live
 from rich.text import Text
 
 from vimiqp.cli.common import EXIT_NO_PLAN, fail, output_dir, reports_errors, setup_logging, stderr
-from vimiqp.planfile import Plan
+from vimiqp.planfile import Plan, PlanStats, SearchStats
 from vimiqp.runs.pipeline import PlanOutcome, plan_to_folder
 from vimiqp.scenario.reader import load_scenario
 
@@ -62,28 +62,29 @@ def _plan_with_progress(scenario: Any, options: Any, folder: Path, render: bool,
 
 def summary(result: Plan, path: Path, verified: bool) -> str:
     """The few lines printed after a plan: status, time, sizes, gap, verify, path."""
-    s = result.stats
-    final = s.get("final_cto") or {}
-    gap = final.get("gap")
+    stats = result.stats
+    search = stats.search or SearchStats()
+    gap = None if search.final_cto is None else search.final_cto.gap
     lines = [
-        f"{result.scenario}: {result.status} in {s.get('planning_time_s', 0):.2f} s",
+        f"{result.scenario}: {result.status} in {stats.planning_time_s or 0:.2f} s",
         f"  steps {len(result.steps)}, region path {len(result.node_path)}, "
-        f"contact calls {s.get('cto_calls', 0)}, final gap "
+        f"contact calls {search.cto_calls}, final gap "
         + ("-" if gap is None else f"{gap:.2e}"),
         f"  verify: {'pass' if verified else 'FAIL'}",
         f"  plan: {path}",
     ]
     if result.status != "solved":
-        lines.insert(2, "  " + _explored(s))
+        lines.insert(2, "  " + _explored(stats))
     return "\n".join(lines)
 
 
-def _explored(stats: dict[str, Any]) -> str:
+def _explored(stats: PlanStats) -> str:
     """What the search tried before giving up (issue 6: a failure says why)."""
-    if "edges_tried" not in stats:  # no_path: the roadmap alone decided
-        return f"explored: the roadmap only ({stats.get('roadmap_nodes', 0)} regions)"
-    rejections = stats.get("rejections") or {}
-    reasons = ", ".join(f"{k} {v}" for k, v in sorted(rejections.items())) or "none"
-    return (f"explored: {stats.get('nodes_explored', 0)} regions, "
-            f"{stats['edges_tried']} edges, {stats.get('samples_tried', 0)} sampled motions; "
+    search = stats.search
+    if search is None:  # no_path: the roadmap alone decided
+        nodes = 0 if stats.roadmap is None else stats.roadmap.nodes
+        return f"explored: the roadmap only ({nodes} regions)"
+    reasons = ", ".join(f"{k} {v}" for k, v in sorted(search.rejections.items())) or "none"
+    return (f"explored: {search.nodes_explored} regions, "
+            f"{search.edges_tried} edges, {search.samples_tried} sampled motions; "
             f"rejected: {reasons}")

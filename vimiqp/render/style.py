@@ -204,8 +204,8 @@ def legend_handles(plan: Plan, scale: float) -> list[Artist]:
 def plan_title(plan: Plan, width: int = 90) -> str:
     """Scenario name, status, planning time (s) and, when there is one, the message."""
     parts = [plan.scenario, plan.status]
-    seconds = plan.stats.get("planning_time_s")
-    if isinstance(seconds, int | float):
+    seconds = plan.stats.planning_time_s
+    if seconds is not None:
         parts.append(f"planned in {seconds:.2f} s")
     if plan.steps:
         parts.append(f"{len(plan.steps)} steps, {plan.steps[-1].t - plan.steps[0].t:.2f} s")

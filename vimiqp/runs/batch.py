@@ -29,7 +29,10 @@ from typing import Any, NoReturn
 
 from vimiqp.errors import ScenarioError, VimiqpError
 from vimiqp.fileio import write_json_atomic, write_text_atomic
+from vimiqp.options import PlannerOptions
+from vimiqp.planfile import FinalCto, SearchStats
 from vimiqp.runs.pipeline import PlanOutcome, plan_to_folder
+from vimiqp.scenario import Pose, Scenario
 from vimiqp.scenario.reader import load_scenario
 
 log = logging.getLogger(__name__)
@@ -47,7 +50,9 @@ TERMINATE_GRACE_S = 3.0  # a worker inside a solver call sees SIGTERM only when 
 class BatchJob:
     """One scenario file to plan; ``None`` options keep the scenario's own values.
 
-    ``time_limit`` is seconds for the whole plan; ``out`` the folder that gets NAME/."""
+    ``time_limit`` is seconds for the whole plan; ``out`` the folder that gets NAME/, or,
+    with ``out_is_folder``, the folder of the plan itself. ``goal`` (m, m, rad) replaces
+    the scenario's goal; ``overrides`` are further planner options (name, value)."""
 
     file: str
     out: str = "outputs"
@@ -56,6 +61,13 @@ class BatchJob:
     solver: str | None = None
     render: bool = True
     incremental: bool | None = None
+    goal: tuple[float, float, float] | None = None
+    overrides: tuple[tuple[str, Any], ...] = ()
+    out_is_folder: bool = False
+
+    def folder(self, name: str) -> Path:
+        """Where the plan of scenario ``name`` goes."""
+        return Path(self.out) if self.out_is_folder else Path(self.out) / name
 
 
 @dataclass(frozen=True)
@@ -81,17 +93,19 @@ class BatchRow:
 
 def row_from_outcome(file: str, outcome: PlanOutcome) -> BatchRow:
     """The summary row of a planned scenario."""
-    result, stats = outcome.plan, outcome.plan.stats
-    final = stats.get("final_cto") or {}
+    result = outcome.plan
+    search = result.stats.search or SearchStats()
+    final = search.final_cto or FinalCto()
     return BatchRow(scenario=result.scenario, file=file, status=result.status,
-                    time_s=stats.get("planning_time_s"), steps=len(result.steps),
-                    cto_calls=int(stats.get("cto_calls", 0)), gap=final.get("gap"),
-                    objective=final.get("objective"), verified=outcome.verification.passed,
-                    message=result.message, plan=str(outcome.path))
+                    time_s=result.stats.planning_time_s, steps=len(result.steps),
+                    cto_calls=search.cto_calls, gap=final.gap, objective=final.objective,
+                    verified=outcome.verification.passed, message=result.message,
+                    plan=str(outcome.path))
 
 
 def plan_job(job: BatchJob, events: Any = None) -> BatchRow:
-    """Plan one job (in a worker process); never raises for a scenario's own failure.
+    """Plan one job (in a worker process; the batch's and the benchmark's); never raises
+    for a scenario's own failure.
 
     ``events`` is a queue (or None) that gets ``{"file", "kind": "progress", ...}``."""
     try:
@@ -103,10 +117,8 @@ def plan_job(job: BatchJob, events: Any = None) -> BatchRow:
         if events is not None:
             events.put({"file": job.file, "kind": "progress", **event})
     try:
-        options = scenario.planner.with_overrides(
-            seed=job.seed, time_limit=job.time_limit, solver=job.solver,
-            incremental=job.incremental)
-        folder = Path(job.out) / scenario.name
+        scenario, options = job_inputs(job, scenario)
+        folder = job.folder(scenario.name)
         folder.mkdir(parents=True, exist_ok=True)
         return row_from_outcome(job.file, plan_to_folder(scenario, options, folder,
                                                          job.render, progress))
@@ -116,6 +128,15 @@ def plan_job(job: BatchJob, events: Any = None) -> BatchRow:
         log.debug("planning %s crashed:\n%s", job.file, traceback.format_exc())
         return BatchRow(scenario.name, job.file, "error",
                         message=f"{type(exc).__name__}: {one_line(exc)}")
+
+
+def job_inputs(job: BatchJob, scenario: Scenario) -> tuple[Scenario, PlannerOptions]:
+    """The job's scenario (with the job's goal, if it gives one) and planner options."""
+    if job.goal is not None:
+        scenario = dataclasses.replace(scenario, goal=Pose(*job.goal))
+    return scenario, scenario.planner.with_overrides(
+        seed=job.seed, time_limit=job.time_limit, solver=job.solver,
+        incremental=job.incremental, **dict(job.overrides))
 
 
 def one_line(exc: BaseException) -> str:

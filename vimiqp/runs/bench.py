@@ -1,11 +1,12 @@
 """The benchmark of the paper's experiments (Sec. VI): the per-scenario timing table against
 the reported times, the complexity analysis of Fig. 9 on the corridor, and ablations.
 
-Every run goes through ``vimiqp.batch.run_batch`` (spawned worker processes, one plan per
-job, a crashing run costs only its own row) and is recorded with its status, whatever it
-is: timeouts and failures are data here, never hidden. Times are the planner's own
-``stats`` (seconds, wall clock inside the worker). Nothing here prints. The goals, distances
-and fits of the complexity analysis live in ``vimiqp.bench_complexity``, re-exported here.
+Every run goes through ``vimiqp.runs.batch.run_batch`` and its ``plan_job`` (spawned
+worker processes, one plan per job, a crashing run costs only its own row) and is recorded
+with its status, whatever it is: timeouts and failures are data here, never hidden. Times
+are the planner's own ``PlanStats`` (seconds, wall clock inside the worker). Nothing here
+prints. The goals, distances and fits of the complexity analysis live in
+``vimiqp.runs.complexity``, re-exported here.
 """
 
 from __future__ import annotations
@@ -16,16 +17,15 @@ import logging
 import os
 import platform
 import statistics
-import traceback
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
-from vimiqp.errors import ScenarioError, VimiqpError
+from vimiqp.errors import VimiqpError
 from vimiqp.options import PlannerOptions
-from vimiqp.planfile import read_plan
-from vimiqp.runs.batch import BatchJob, BatchRow, OnEvent, one_line, row_from_outcome, run_batch
+from vimiqp.planfile import PlanStats, RoadmapStats, SearchStats, read_plan
+from vimiqp.runs.batch import BatchJob, BatchRow, OnEvent, run_batch
 from vimiqp.runs.complexity import (
     COUNTERS,
     LINEAR_R2,
@@ -38,14 +38,12 @@ from vimiqp.runs.complexity import (
     roadmap_path_poses,
     se2_distance,
 )
-from vimiqp.runs.pipeline import plan_to_folder
-from vimiqp.scenario import Pose
 from vimiqp.scenario.reader import load_scenario
 
 __all__ = [
     "COUNTERS", "FORMAT", "LINEAR_R2", "PAPER_TIMES_S", "BenchJob", "BenchResult",
     "BenchSettings", "LineFit", "Pose3", "RunRecord", "ScenarioSummary", "ablation_summary",
-    "bench_work", "complexity_jobs", "complexity_summary", "fit_line", "goals_along",
+    "complexity_jobs", "complexity_summary", "fit_line", "goals_along",
     "goals_with_arc", "machine_info", "main_jobs", "random_order_option", "record_from_row",
     "roadmap_path_poses", "run_bench", "run_jobs", "se2_distance", "summarise",
 ]
@@ -76,12 +74,10 @@ class BenchSettings:
 
 @dataclass(frozen=True)
 class BenchJob(BatchJob):
-    """A batch job with a variant label, an optional goal pose (m, m, rad) replacing the
-    scenario's, and extra planner option overrides (name, value)."""
+    """A batch job with a variant label; its plan goes into ``out`` itself (no NAME/)."""
 
     variant: str = "default"
-    goal: Pose3 | None = None
-    overrides: tuple[tuple[str, Any], ...] = ()
+    out_is_folder: bool = True
 
 
 @dataclass(frozen=True)
@@ -180,48 +176,30 @@ def _cpu_model(path: str = "/proc/cpuinfo") -> str:
     return platform.processor() or "unknown"
 
 
-def bench_work(job: BenchJob, events: Any = None) -> BatchRow:
-    """Plan one bench job in a worker (no pictures); never raises for the plan's failure."""
-    try:
-        scenario = load_scenario(job.file)
-    except ScenarioError as exc:
-        return BatchRow(Path(job.file).stem, job.file, "bad_input", message=str(exc))
-    try:
-        if job.goal is not None:
-            scenario = dataclasses.replace(scenario, goal=Pose(*job.goal))
-        options = scenario.planner.with_overrides(
-            seed=job.seed, time_limit=job.time_limit, incremental=job.incremental,
-            **dict(job.overrides))
-        folder = Path(job.out)
-        folder.mkdir(parents=True, exist_ok=True)
-        return row_from_outcome(job.file, plan_to_folder(scenario, options, folder, False))
-    except VimiqpError as exc:
-        return BatchRow(scenario.name, job.file, "error", message=one_line(exc))
-    except Exception as exc:  # a planner bug costs one run, not the benchmark
-        log.debug("bench run %s crashed:\n%s", job.file, traceback.format_exc())
-        return BatchRow(scenario.name, job.file, "error",
-                        message=f"{type(exc).__name__}: {one_line(exc)}")
-
-
 def record_from_row(row: BatchRow, job: BenchJob, distance: float | None = None,
                     path_distance: float | None = None) -> RunRecord:
     """A run's record: the batch row plus the counters of its plan file's stats."""
-    stats: dict[str, Any] = {}
-    if row.plan is not None:
-        try:
-            stats = read_plan(row.plan).stats
-        except (OSError, VimiqpError) as exc:
-            log.warning("cannot read %s: %s", row.plan, exc)
+    stats = _plan_stats(row.plan)
+    search = stats.search or SearchStats()
+    roadmap = stats.roadmap or RoadmapStats()
     return RunRecord(
         scenario=row.scenario, variant=job.variant, seed=int(job.seed or 0), status=row.status,
         verified=bool(row.verified), planning_time_s=row.time_s,
-        cto_build_time_s=float(stats.get("cto_build_time_s", 0.0)),
-        cto_solve_time_s=float(stats.get("cto_solve_time_s", 0.0)),
-        motion_time_s=float(stats.get("motion_time_s", 0.0)),
-        roadmap_time_s=float(stats.get("roadmap_time_s", 0.0)), steps=row.steps,
-        cto_calls=row.cto_calls, nodes_explored=int(stats.get("nodes_explored", 0)),
-        value_iterations=int(stats.get("value_iterations", 0)), goal=job.goal,
+        cto_build_time_s=search.cto_build_time_s, cto_solve_time_s=search.cto_solve_time_s,
+        motion_time_s=search.motion_time_s, roadmap_time_s=roadmap.time_s, steps=row.steps,
+        cto_calls=row.cto_calls, nodes_explored=search.nodes_explored,
+        value_iterations=roadmap.value_iterations, goal=job.goal,
         distance=distance, path_distance=path_distance, message=row.message, plan=row.plan)
+
+
+def _plan_stats(plan: str | None) -> PlanStats:
+    """The stats of a run's plan file (empty without a readable one)."""
+    if plan is not None:
+        try:
+            return read_plan(plan).stats
+        except (OSError, VimiqpError) as exc:
+            log.warning("cannot read %s: %s", plan, exc)
+    return PlanStats()
 
 
 def run_jobs(jobs: Sequence[BenchJob], workers: int, on_event: OnEvent | None = None,
@@ -230,8 +208,7 @@ def run_jobs(jobs: Sequence[BenchJob], workers: int, on_event: OnEvent | None = 
     """Run the jobs in ``workers`` processes; one record per job, in order."""
     if not jobs:
         return []
-    work: Callable[[Any, Any], BatchRow] = bench_work
-    rows = run_batch(jobs, workers, on_event, work=work)
+    rows = run_batch(jobs, workers, on_event)
     dist = list(distances) if distances is not None else [None] * len(jobs)
     along = list(path_distances) if path_distances is not None else [None] * len(jobs)
     return [record_from_row(r, j, d, a)

@@ -15,11 +15,11 @@ from typing import Any
 import numpy as np
 
 from vimiqp.options import PlannerOptions
-from vimiqp.planfile import Plan, write_plan
+from vimiqp.planfile import Plan, VerificationStats, write_plan
 from vimiqp.scenario import Scenario
 from vimiqp.verify import Verification, verify_plan
 
-__all__ = ["PlanOutcome", "finish_plan", "plan_to_folder"]
+__all__ = ["PlanOutcome", "finish_plan", "plan_to_folder", "verification_stats"]
 
 
 @dataclass(frozen=True)
@@ -45,8 +45,8 @@ def finish_plan(result: Plan, scenario: Scenario, folder: Path, render: bool) ->
     """Verify a plan, write ``folder/plan.json`` (atomically) and, if ``render``, draw
     ``plan.png`` and ``plan.gif``."""
     verification = verify_plan(result, scenario)
-    result = dataclasses.replace(result, stats=result.stats | {
-        "verification": verification.as_dict()})
+    stats = dataclasses.replace(result.stats, verification=verification_stats(verification))
+    result = dataclasses.replace(result, stats=stats)
     path = write_plan(result, folder / "plan.json")
     if render:
         from vimiqp.render.animation import draw_animation  # matplotlib only when drawing
@@ -55,3 +55,9 @@ def finish_plan(result: Plan, scenario: Scenario, folder: Path, render: bool) ->
         draw_storyboard(result, folder / "plan.png")
         draw_animation(result, folder / "plan.gif")
     return PlanOutcome(result, verification, path)
+
+
+def verification_stats(verification: Verification) -> VerificationStats:
+    """The verification as the plan records it in ``stats.verification`` (through
+    ``Verification.as_dict``, which defines its JSON)."""
+    return VerificationStats.from_dict(verification.as_dict())

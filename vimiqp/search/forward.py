@@ -21,7 +21,7 @@ from vimiqp.contact import CtoResult, build_problem, solve_cto
 from vimiqp.geometry.collision import free_space
 from vimiqp.motion.proposals import Edge, EdgeTries
 from vimiqp.options import PlannerOptions
-from vimiqp.planfile import Plan
+from vimiqp.planfile import FinalCto, Plan, PlanStats, RoadmapStats, SearchStats
 from vimiqp.roadmap import (
     Roadmap,
     RoadmapValues,
@@ -96,20 +96,18 @@ def plan(scenario: Scenario, options: PlannerOptions | None = None,
     start = time.perf_counter()
     roadmap = build_roadmap(scenario)
     values = value_iteration(roadmap)
-    roadmap_time = time.perf_counter() - start
-    stats: dict[str, Any] = {"roadmap_nodes": len(roadmap.regions),
-                             "roadmap_edges": len(roadmap.edges),
-                             "value_iterations": values.iterations, "seed": options.seed,
-                             "roadmap_time_s": roadmap_time}
+    roadmap_stats = RoadmapStats(nodes=len(roadmap.regions), edges=len(roadmap.edges),
+                                 value_iterations=values.iterations, seed=options.seed,
+                                 time_s=time.perf_counter() - start)
     if not values.reachable:
-        stats["planning_time_s"] = time.perf_counter() - start
+        stats = PlanStats(planning_time_s=time.perf_counter() - start, roadmap=roadmap_stats)
         return plan_from_trajectory(scenario, None, "no_path", "roadmap: " + values.message,
                                     stats, ())
     search = _Search(scenario, options, roadmap, values, rng,
                      start + options.time_limit, progress, free=free_space(scenario.environment))
     search.trajectory.extend(np.array([scenario.start.as_tuple()]))
     status, message, path = _run(search)
-    stats.update(_search_stats(search, time.perf_counter() - start))
+    stats = _search_stats(search, time.perf_counter() - start, roadmap_stats)
     return plan_from_trajectory(scenario, search.trajectory, status, message, stats, path)
 
 
@@ -308,16 +306,18 @@ def _report(search: _Search, i: int, j: int, attempt: int) -> None:
                          "edges_tried": search.edges_tried, "cto_calls": search.cto_calls})
 
 
-def _search_stats(search: _Search, elapsed: float) -> dict[str, Any]:
-    final = search.final
-    return {
-        "planning_time_s": elapsed, "nodes_explored": search.nodes_explored,
-        "cto_calls": search.cto_calls, "cto_time_s": search.cto_build + search.cto_solve,
-        "cto_build_time_s": search.cto_build, "cto_solve_time_s": search.cto_solve,
-        "motion_time_s": search.motion_time, "edges_tried": search.edges_tried,
-        "samples_tried": search.samples_tried, "rejections": dict(search.failures),
-        "incremental": search.options.incremental,
-        "final_cto": None if final is None else {
-            "objective": final.objective, "lower_bound": final.lower_bound, "gap": final.gap,
-            "torque_residual": final.torque_residual, "polished": final.polished},
-    }
+def _search_stats(search: _Search, elapsed: float,
+                  roadmap: RoadmapStats | None = None) -> PlanStats:
+    """The plan's stats after a search that took ``elapsed`` seconds in all."""
+    return PlanStats(planning_time_s=elapsed, roadmap=roadmap, search=SearchStats(
+        nodes_explored=search.nodes_explored, cto_calls=search.cto_calls,
+        cto_time_s=search.cto_build + search.cto_solve, cto_build_time_s=search.cto_build,
+        cto_solve_time_s=search.cto_solve, motion_time_s=search.motion_time,
+        edges_tried=search.edges_tried, samples_tried=search.samples_tried,
+        rejections=dict(search.failures), incremental=search.options.incremental,
+        final_cto=None if search.final is None else _final_cto(search.final)))
+
+
+def _final_cto(final: CtoResult) -> FinalCto:
+    return FinalCto(objective=final.objective, lower_bound=final.lower_bound, gap=final.gap,
+                    torque_residual=final.torque_residual, polished=final.polished)

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vimiqp.contact import ContactSolution, CtoProblem, FingerBoundary
-from vimiqp.planfile import ContactForce, FingerState, Plan, PlanObject, Step
+from vimiqp.planfile import ContactForce, FingerState, Plan, PlanObject, PlanStats, Step
 from vimiqp.scenario import Scenario
 
 
@@ -75,7 +75,7 @@ class Trajectory:
 
 
 def plan_from_trajectory(scenario: Scenario, trajectory: Trajectory | None, status: str,
-                         message: str, stats: dict, node_path: tuple[int, ...]) -> Plan:
+                         message: str, stats: PlanStats, node_path: tuple[int, ...]) -> Plan:
     """The plan file of a search outcome (steps only when solved)."""
     shape = scenario.object
     steps: tuple[Step, ...] = ()

@@ -1,89 +1,28 @@
-"""Plan files (`vimiqp.plan/1`, see docs/plan-format.md): dataclasses, JSON, atomic writes.
+"""Plan files (`vimiqp.plan/1`, see docs/plan-format.md): JSON, atomic writes, the reader.
 
-Everything is SI and in the world frame; angles in radians. A plan file is
-self-contained: it carries the world, the object and every force, so that
-``verify`` and ``render`` need nothing else.
+Reading checks every key the format requires and raises PlanFileError naming it.
 """
 
 from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 from vimiqp.errors import PlanFileError
 from vimiqp.fileio import write_json_atomic
-
-FORMAT = "vimiqp.plan/1"
-Status = Literal["solved", "no_path", "infeasible", "timeout"]
-STATUSES: tuple[str, ...] = ("solved", "no_path", "infeasible", "timeout")
-Vec = tuple[float, float]
-
-
-@dataclass(frozen=True)
-class FingerState:
-    """One finger at one step: world position (m), force on the object (N), facet or None."""
-
-    position: Vec
-    force: Vec
-    facet: int | None
-
-
-@dataclass(frozen=True)
-class ContactForce:
-    """A force (N) the environment applies at a world ``point``.
-
-    ``normal`` is the unit contact normal, pointing into the object."""
-
-    point: Vec
-    force: Vec
-    normal: Vec | None = None
-
-
-@dataclass(frozen=True)
-class Step:
-    """The state at time ``t`` (s): pose (x, y, theta) and every force acting."""
-
-    t: float
-    pose: tuple[float, float, float]
-    fingers: tuple[FingerState, ...]
-    environment_forces: tuple[ContactForce, ...] = ()
-    ground_forces: tuple[ContactForce, ...] = ()
-
-
-@dataclass(frozen=True)
-class PlanObject:
-    """Body-frame outline (CCW), centre of mass, mass (kg), inertia about the com (kg m^2)."""
-
-    vertices: tuple[Vec, ...]
-    com: Vec
-    mass: float
-    inertia: float
-
-
-@dataclass(frozen=True)
-class Plan:
-    """A whole plan file."""
-
-    scenario: str
-    status: Status
-    plane: str
-    dt: float
-    gravity: Vec
-    object: PlanObject
-    boundary: tuple[Vec, ...]
-    obstacles: tuple[tuple[Vec, ...], ...]
-    friction_finger: float
-    friction_environment: float
-    friction_ground: float | None
-    start: tuple[float, float, float]
-    goal: tuple[float, float, float]
-    steps: tuple[Step, ...] = ()
-    message: str = ""
-    stats: dict[str, Any] = field(default_factory=dict)
-    node_path: tuple[int, ...] = ()
+from vimiqp.planfile.model import (
+    FORMAT,
+    STATUSES,
+    ContactForce,
+    FingerState,
+    Plan,
+    PlanObject,
+    Step,
+    Vec,
+)
+from vimiqp.planfile.stats import stats_from_dict, stats_to_dict
 
 
 def plan_to_dict(plan: Plan) -> dict[str, Any]:
@@ -114,7 +53,7 @@ def plan_to_dict(plan: Plan) -> dict[str, Any]:
         "start": list(plan.start),
         "goal": list(plan.goal),
         "steps": [_step_to_dict(s) for s in plan.steps],
-        "stats": plan.stats,
+        "stats": stats_to_dict(plan.stats),
         "node_path": list(plan.node_path),
     }
 
@@ -193,7 +132,7 @@ def plan_from_dict(data: Any, source: str = "<plan>") -> Plan:
         goal=r.pose(r.key(d, "goal"), "goal"),
         steps=tuple(r.step(s, i) for i, s in enumerate(r.sequence(d.get("steps", []), "steps"))),
         message=str(d.get("message", "")),
-        stats=dict(r.mapping(d.get("stats", {}), "stats")),
+        stats=stats_from_dict(r.mapping(d.get("stats", {}), "stats")),
         node_path=tuple(int(n) for n in r.sequence(d.get("node_path", []), "node_path")),
     )
 

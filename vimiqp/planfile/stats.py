@@ -1,0 +1,265 @@
+"""The ``stats`` object of a plan file: how the plan was found, as typed records.
+
+Times are seconds of wall clock inside the planner. The JSON keys are a contract
+(docs/plan-format.md): keys may be added, never renamed or dropped. Reading is lenient:
+a stats object from another tool or an older version always reads, and whatever does not
+fit a typed record (unknown keys, a partial or differently typed group) is kept verbatim
+in ``PlanStats.extra`` and written back unchanged.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any, TypeVar
+
+__all__ = ["CheckStats", "FinalCto", "PlanStats", "RoadmapStats", "SearchStats",
+           "VerificationStats", "stats_from_dict", "stats_to_dict"]
+
+Json = dict[str, Any]
+T = TypeVar("T")
+
+
+@dataclass(frozen=True)
+class RoadmapStats:
+    """The roadmap level: its regions and edges, value-iteration sweeps, the seed of the
+    search and the time to build and value the roadmap (s)."""
+
+    nodes: int = 0
+    edges: int = 0
+    value_iterations: int = 0
+    seed: int = 0
+    time_s: float = 0.0
+
+    def to_dict(self) -> Json:
+        return {"roadmap_nodes": self.nodes, "roadmap_edges": self.edges,
+                "value_iterations": self.value_iterations, "seed": self.seed,
+                "roadmap_time_s": self.time_s}
+
+    @classmethod
+    def from_dict(cls, d: Json) -> RoadmapStats:
+        return cls(nodes=_int(d["roadmap_nodes"]), edges=_int(d["roadmap_edges"]),
+                   value_iterations=_int(d["value_iterations"]), seed=_int(d["seed"]),
+                   time_s=_float(d["roadmap_time_s"]))
+
+
+@dataclass(frozen=True)
+class FinalCto:
+    """The last contact optimisation, the one with the quadratic cost: its objective
+    (upper bound), the proven lower bound, their relative gap, the exact torque residual
+    (N m) and whether the solution was polished. None: the solver did not report it."""
+
+    objective: float | None = None
+    lower_bound: float | None = None
+    gap: float | None = None
+    torque_residual: float | None = None
+    polished: bool = False
+
+    def to_dict(self) -> Json:
+        return {"objective": self.objective, "lower_bound": self.lower_bound,
+                "gap": self.gap, "torque_residual": self.torque_residual,
+                "polished": self.polished}
+
+    @classmethod
+    def from_dict(cls, d: Json) -> FinalCto:
+        return cls(objective=_maybe_float(d["objective"]),
+                   lower_bound=_maybe_float(d["lower_bound"]), gap=_maybe_float(d["gap"]),
+                   torque_residual=_maybe_float(d["torque_residual"]),
+                   polished=_bool(d["polished"]))
+
+
+@dataclass(frozen=True)
+class SearchStats:
+    """The forward search: regions expanded, contact optimisations (calls, build and solve
+    time, s), sampling time (s), edges and motions tried, rejections by reason, whether
+    contacts were solved incrementally, and the final cost solve (None: none ran)."""
+
+    nodes_explored: int = 0
+    cto_calls: int = 0
+    cto_time_s: float = 0.0
+    cto_build_time_s: float = 0.0
+    cto_solve_time_s: float = 0.0
+    motion_time_s: float = 0.0
+    edges_tried: int = 0
+    samples_tried: int = 0
+    rejections: Mapping[str, int] = field(default_factory=dict)
+    incremental: bool = True
+    final_cto: FinalCto | None = None
+
+    def to_dict(self) -> Json:
+        return {"nodes_explored": self.nodes_explored, "cto_calls": self.cto_calls,
+                "cto_time_s": self.cto_time_s, "cto_build_time_s": self.cto_build_time_s,
+                "cto_solve_time_s": self.cto_solve_time_s, "motion_time_s": self.motion_time_s,
+                "edges_tried": self.edges_tried, "samples_tried": self.samples_tried,
+                "rejections": dict(self.rejections), "incremental": self.incremental,
+                "final_cto": None if self.final_cto is None else self.final_cto.to_dict()}
+
+    @classmethod
+    def from_dict(cls, d: Json) -> SearchStats:
+        final = d["final_cto"]
+        return cls(
+            nodes_explored=_int(d["nodes_explored"]), cto_calls=_int(d["cto_calls"]),
+            cto_time_s=_float(d["cto_time_s"]), cto_build_time_s=_float(d["cto_build_time_s"]),
+            cto_solve_time_s=_float(d["cto_solve_time_s"]),
+            motion_time_s=_float(d["motion_time_s"]), edges_tried=_int(d["edges_tried"]),
+            samples_tried=_int(d["samples_tried"]), rejections=_counts(d["rejections"]),
+            incremental=_bool(d["incremental"]),
+            final_cto=None if final is None else FinalCto.from_dict(final))
+
+
+@dataclass(frozen=True)
+class CheckStats:
+    """One check of the independent verification: its worst value (SI units; None when
+    there was nothing finite to measure), the threshold, plan-format rule and where."""
+
+    name: str
+    rule: int
+    value: float | None
+    threshold: float
+    passed: bool
+    where: str
+
+    def to_dict(self) -> Json:
+        return {"name": self.name, "rule": self.rule, "value": self.value,
+                "threshold": self.threshold, "passed": self.passed, "where": self.where}
+
+    @classmethod
+    def from_dict(cls, d: Json) -> CheckStats:
+        return cls(name=_str(d["name"]), rule=_int(d["rule"]), value=_maybe_float(d["value"]),
+                   threshold=_float(d["threshold"]), passed=_bool(d["passed"]),
+                   where=_str(d["where"]))
+
+
+@dataclass(frozen=True)
+class VerificationStats:
+    """The verification recorded with a plan: passed iff every check passed."""
+
+    passed: bool
+    checks: tuple[CheckStats, ...] = ()
+
+    def to_dict(self) -> Json:
+        return {"passed": self.passed, "checks": [c.to_dict() for c in self.checks]}
+
+    @classmethod
+    def from_dict(cls, d: Json) -> VerificationStats:
+        checks = d["checks"]
+        if not isinstance(checks, list):
+            raise TypeError("checks: not a list")
+        return cls(passed=_bool(d["passed"]),
+                   checks=tuple(CheckStats.from_dict(c) for c in checks))
+
+
+@dataclass(frozen=True)
+class PlanStats:
+    """How a plan was found. A group is None when its level did not run (no roadmap for
+    ``vimiqp contacts``, no search when the roadmap found no path, no verification before
+    the pipeline's). ``planning_time_s`` is the whole planning time (s); ``extra`` holds the
+    stats keys of a read file that no typed field takes, written back as they were."""
+
+    planning_time_s: float | None = None
+    roadmap: RoadmapStats | None = None
+    search: SearchStats | None = None
+    verification: VerificationStats | None = None
+    extra: Mapping[str, Any] = field(default_factory=dict)
+
+
+_ROADMAP_KEYS = tuple(RoadmapStats().to_dict())
+_SEARCH_KEYS = tuple(SearchStats().to_dict())
+
+
+def stats_to_dict(stats: PlanStats) -> Json:
+    """The JSON ``stats`` object: roadmap keys, ``planning_time_s``, search keys,
+    ``verification``, then the extra keys (in the order the planner has always written)."""
+    out: Json = {}
+    if stats.roadmap is not None:
+        out |= stats.roadmap.to_dict()
+    if stats.planning_time_s is not None:
+        out["planning_time_s"] = stats.planning_time_s
+    if stats.search is not None:
+        out |= stats.search.to_dict()
+    if stats.verification is not None:
+        out["verification"] = stats.verification.to_dict()
+    return out | {k: v for k, v in stats.extra.items() if k not in out}
+
+
+def stats_from_dict(raw: Mapping[str, Any]) -> PlanStats:
+    """The typed stats of a parsed ``stats`` object; never raises (see the module doc)."""
+    rest = dict(raw)
+    roadmap = _take(rest, _ROADMAP_KEYS, RoadmapStats.from_dict, RoadmapStats.to_dict)
+    planning = _take(rest, ("planning_time_s",), _planning_time, _planning_time_dict)
+    search = _take(rest, _SEARCH_KEYS, SearchStats.from_dict, SearchStats.to_dict)
+    verification = _take(rest, ("verification",), _verification, _verification_dict)
+    return PlanStats(planning_time_s=planning, roadmap=roadmap, search=search,
+                     verification=verification, extra=rest)
+
+
+def _take(rest: Json, keys: tuple[str, ...], build: Callable[[Json], T],
+          dump: Callable[[T], Json]) -> T | None:
+    """The typed record of ``keys`` popped from ``rest``; None (and ``rest`` untouched)
+    unless every key is there and the record writes back exactly what was read."""
+    if not all(k in rest for k in keys):
+        return None
+    part = {k: rest[k] for k in keys}
+    try:
+        record = build(part)
+    except (TypeError, ValueError, KeyError):
+        return None
+    if dump(record) != part:
+        return None
+    for k in keys:
+        del rest[k]
+    return record
+
+
+def _planning_time(d: Json) -> float:
+    return _float(d["planning_time_s"])
+
+
+def _planning_time_dict(seconds: float) -> Json:
+    return {"planning_time_s": seconds}
+
+
+def _verification(d: Json) -> VerificationStats:
+    return VerificationStats.from_dict(_mapping(d["verification"]))
+
+
+def _verification_dict(verification: VerificationStats) -> Json:
+    return {"verification": verification.to_dict()}
+
+
+def _mapping(value: Any) -> Json:
+    if not isinstance(value, dict):
+        raise TypeError(f"not a mapping: {value!r}")
+    return value
+
+
+def _int(value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise TypeError(f"not an integer: {value!r}")
+    return value
+
+
+def _float(value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise TypeError(f"not a number: {value!r}")
+    return float(value)
+
+
+def _maybe_float(value: Any) -> float | None:
+    return None if value is None else _float(value)
+
+
+def _bool(value: Any) -> bool:
+    if not isinstance(value, bool):
+        raise TypeError(f"not a boolean: {value!r}")
+    return value
+
+
+def _str(value: Any) -> str:
+    if not isinstance(value, str):
+        raise TypeError(f"not a string: {value!r}")
+    return value
+
+
+def _counts(value: Any) -> dict[str, int]:
+    return {_str(k): _int(v) for k, v in _mapping(value).items()}
