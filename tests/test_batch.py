@@ -133,3 +133,28 @@ def test_summary_table_shows_whole_names_in_80_columns() -> None:
     console.print(summary_table(rows))
     text = console.export_text()
     assert "unpeg-traversal" in text and "2.2e-05" in text and "timeout" in text
+
+
+def test_a_bench_job_is_planned_by_plan_job_with_its_goal_and_overrides(tmp_path: Path) -> None:
+    """The benchmark's goal, option overrides and exact folder go through the job."""
+    from vimiqp.planfile import read_plan
+    from vimiqp.runs.batch import job_inputs
+    from vimiqp.runs.bench import BenchJob
+    from vimiqp.scenario.reader import load_scenario
+
+    path = _write(tmp_path, "move", _rest("move").replace(
+        "goal: [0, 0.1, 0]", "goal: [0.2, 0.1, 0]"))
+    job = BenchJob(file=path, out=str(tmp_path / "run"), render=False, seed=0,
+                   goal=(0.0, 0.1, 0.0), overrides=(("max_samples", 25),))
+    scenario, options = job_inputs(job, load_scenario(path))
+    assert scenario.goal.as_tuple() == (0.0, 0.1, 0.0) and options.max_samples == 25
+    row = plan_job(job)
+    assert row.status == "solved" and row.plan == str(tmp_path / "run" / "plan.json")
+    plan = read_plan(row.plan)
+    assert plan.goal == (0.0, 0.1, 0.0)
+    stats = plan.stats
+    assert stats.verification is not None and stats.verification.passed
+    assert stats.search is not None and stats.search.cto_calls == row.cto_calls
+    bad = plan_job(BenchJob(file=path, out=str(tmp_path / "bad"), render=False,
+                            overrides=(("no_such_option", 1),)))
+    assert bad.status == "error" and "no_such_option" in bad.message
