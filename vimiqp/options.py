@@ -57,7 +57,7 @@ class PlannerOptions:
     successor_order: str = "value"  # "value" (Sec. IV-A.3) or "random" (an ablation)
     dwell_steps: int = 3  # rest steps before a motion on every other try (regrasping)
     chunk_steps: int = 6  # new steps per contact optimisation call in incremental mode
-    cto_time_limit: float = 20.0  # seconds for one contact optimisation call
+    mip_node_limit: int = 500  # HiGHS branch-and-bound nodes per MILP solve (work, not s)
 
     def __post_init__(self) -> None:
         _check(self.slices >= 1, "slices", "at least 1", self.slices)
@@ -72,6 +72,7 @@ class PlannerOptions:
         _check(self.mccormick_segments >= 1, "mccormick_segments", "at least 1",
                self.mccormick_segments)
         _check(self.window >= 0, "window", "0 or more", self.window)
+        _check(self.mip_node_limit >= 1, "mip_node_limit", "at least 1", self.mip_node_limit)
         _check(self.grasp_candidates >= 0, "grasp_candidates", "0 or more",
                self.grasp_candidates)
         _check(self.grasp_min_steps >= 1, "grasp_min_steps", "at least 1", self.grasp_min_steps)

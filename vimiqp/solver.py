@@ -3,10 +3,16 @@
 HiGHS is used through Pyomo's persistent interface (``pyomo.contrib.solver``), so
 that an outer-approximation loop can add cuts, fix binaries and swap objectives
 without rebuilding. Any other Pyomo MILP solver a user has installed (gurobi,
-cplex, scip, cbc, ...) works through ``pyo.SolverFactory``. Infeasible, time-limit
-and a solver's own "solve error" (it ran, and ended without a solution for a reason other
-than these) are results (``SolveOutcome.status``); a missing or crashed solver raises
-``SolverError``.
+cplex, scip, cbc, ...) works through ``pyo.SolverFactory``. Infeasible, a spent work
+budget, time-limit and a solver's own "solve error" (it ran, and ended without a solution
+for a reason other than these) are results (``SolveOutcome.status``); a missing or crashed
+solver raises ``SolverError``.
+
+Work is bounded deterministically: a node limit per MILP solve (``node_limit``) and
+HiGHS's QP iteration limit end a solve as ``work_limit`` (or ``feasible`` with what it
+found) whatever the machine's speed. The time limit of a solve is only the time left to
+the whole command; a solve it stops is ``time_limit``, which the search turns into a
+timeout of the whole plan, never a rejected motion.
 """
 
 from __future__ import annotations
@@ -27,7 +33,7 @@ from vimiqp.errors import SolverError
 
 log = logging.getLogger(__name__)
 
-Status = Literal["optimal", "feasible", "infeasible", "time_limit", "error"]
+Status = Literal["optimal", "feasible", "infeasible", "work_limit", "time_limit", "error"]
 
 # Measured on the contact optimisation (docs/performance.md): a small cut pool keeps HiGHS
 # from spending its time in root-node separation on these short-lived feasibility MILPs.
@@ -60,9 +66,11 @@ class SolveOutcome:
 class SolverSession:
     """One solver attached to one model for a sequence of solves."""
 
-    def __init__(self, model: pyo.ConcreteModel, solver: str = "highs") -> None:
+    def __init__(self, model: pyo.ConcreteModel, solver: str = "highs",
+                 node_limit: int = 500) -> None:
         self.model = model
         self.name = solver
+        self.node_limit = node_limit  # branch-and-bound nodes per MILP solve
         self.tee = False
         if solver == "highs":
             self._solver = _highs()
@@ -105,7 +113,7 @@ class SolverSession:
         res = self._solver.solve(self.model, time_limit=time_limit + spent, rel_gap=rel_gap,
                                  load_solutions=False,
                                  raise_exception_on_nonoptimal_result=False,
-                                 solver_options=dict(HIGHS_OPTIONS), tee=self.tee)
+                                 solver_options=self._highs_options(), tee=self.tee)
         tc = res.termination_condition
         has = res.solution_status in (SolutionStatus.feasible, SolutionStatus.optimal)
         if has:
@@ -117,14 +125,18 @@ class SolverSession:
         if tc in (TerminationCondition.provenInfeasible,
                   TerminationCondition.infeasibleOrUnbounded):
             return "infeasible", None, None, ""
-        if tc in (TerminationCondition.maxTimeLimit, TerminationCondition.iterationLimit,
-                  TerminationCondition.interrupted):
+        if tc == TerminationCondition.iterationLimit:  # node or QP iteration limit
+            return ("feasible" if has else "work_limit"), objective, bound, ""
+        if tc in (TerminationCondition.maxTimeLimit, TerminationCondition.interrupted):
             return ("feasible" if has else "time_limit"), objective, bound, ""
         if has:
             return "feasible", objective, bound, ""
         # HiGHS's "Solve error" (and any other ending without a solution): the caller
         # decides what to try next (cf. ERGO-Code/HiGHS#2973 for its active-set QP solver).
         return "error", None, None, f"highs ended with {tc.name}"
+
+    def _highs_options(self) -> dict[str, Any]:
+        return {**HIGHS_OPTIONS, "mip_max_nodes": self.node_limit}
 
     def _offer_start(self) -> None:
         """Hand the model's values to HiGHS as a MIP start at its next run."""
@@ -146,10 +158,15 @@ class SolverSession:
                               np.zeros(0, dtype=np.double))
 
     def _solve_legacy(self, time_limit: float, rel_gap: float) -> _Ending:
-        options = {"gurobi": {"TimeLimit": time_limit, "MIPGap": rel_gap},
-                   "cplex": {"timelimit": time_limit, "mipgap": rel_gap},
-                   "scip": {"limits/time": time_limit, "limits/gap": rel_gap},
-                   "cbc": {"sec": time_limit, "ratioGap": rel_gap}}.get(self.name, {})
+        nodes = self.node_limit
+        options = {"gurobi": {"TimeLimit": time_limit, "MIPGap": rel_gap, "NodeLimit": nodes,
+                              "Threads": 1, "Seed": 0},
+                   "cplex": {"timelimit": time_limit, "mipgap": rel_gap,
+                             "mip_limits_nodes": nodes, "threads": 1},
+                   "scip": {"limits/time": time_limit, "limits/gap": rel_gap,
+                            "limits/nodes": nodes},
+                   "cbc": {"sec": time_limit, "ratioGap": rel_gap, "maxNodes": nodes}
+                   }.get(self.name, {})
         res = self._solver.solve(self.model, options=options, load_solutions=False)
         tc = res.solver.termination_condition
         if tc in (LegacyTC.infeasible, LegacyTC.infeasibleOrUnbounded):
@@ -161,7 +178,9 @@ class SolverSession:
         bound = _finite(getattr(res.problem, "lower_bound", None))
         if tc == LegacyTC.optimal:
             return "optimal", obj, bound if bound is not None else obj, ""
-        if tc in (LegacyTC.maxTimeLimit, LegacyTC.maxIterations):
+        if tc in (LegacyTC.maxIterations, LegacyTC.maxEvaluations):
+            return ("feasible" if has else "work_limit"), obj, bound, ""
+        if tc == LegacyTC.maxTimeLimit:
             return ("feasible" if has else "time_limit"), obj, bound, ""
         if has:
             return "feasible", obj, bound, ""
@@ -214,7 +233,27 @@ def _highs_with_start() -> type:
                 self.start_from = None
             return super()._solve()
 
+        def _set_objective(self, obj: Any) -> None:
+            # pyomo 6.11 passes an empty Hessian with every linear objective (6.10 did
+            # not); HiGHS then drops its basis, so the next LP is presolved cold and ends
+            # at another optimal vertex of these degenerate LPs, and the plan changes
+            # (the corridor: 26 contact calls instead of 15; docs/performance.md). The
+            # pass is skipped when HiGHS holds no Hessian, as pyomo 6.10 did.
+            highs = self._solver_model
+            degree = None if obj is None else obj.expr.polynomial_degree()
+            if highs is None or highs.getHessianNumNz() or degree not in (None, 0, 1):
+                return super()._set_objective(obj)
+            highs.passHessian = _ignore
+            try:
+                return super()._set_objective(obj)
+            finally:
+                del highs.passHessian
+
     return HighsWithStart
+
+
+def _ignore(*args: Any) -> None:
+    """Stands in for a call that must not reach the solver."""
 
 
 def write_model(model: pyo.ConcreteModel, path: str | Path) -> Path:

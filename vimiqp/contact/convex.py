@@ -93,8 +93,7 @@ def _cutting_planes(h: ModelHandles, session: SolverSession, deadline: float
     single LP, as before, stopped far from the optimum: J 139 against 27 on a carry)."""
     outcome = session.solve(time_left(deadline), rel_gap=FIXED_GAP)
     for _ in range(CUTTING_PLANE_ROUNDS):
-        if not outcome.has_solution or outcome.objective is None \
-                or time.perf_counter() >= deadline:
+        if not outcome.has_solution or outcome.objective is None:
             break
         true = cost_value(h)
         if true - outcome.objective <= CUTTING_PLANE_GAP * max(abs(true), 1.0):

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vimiqp.constants import GRAVITY
 from vimiqp.contact.kinematics import backward_velocity, body_points_world
 from vimiqp.geometry.polygons import rotation, signed_area
 from vimiqp.scenario import Scenario
@@ -154,7 +155,7 @@ def _material_velocity(point: np.ndarray, poses: np.ndarray, t: int, dt: float) 
 
 
 def ground_contacts(scenario: Scenario, poses: np.ndarray, dt: float, slip_speed: float,
-                    gravity: float = 9.81) -> tuple[GroundContact, ...]:
+                    gravity: float = GRAVITY) -> tuple[GroundContact, ...]:
     """Table friction at every object vertex (traversal plane only; Sec. VI-B)."""
     if scenario.plane != "traversal":
         return ()

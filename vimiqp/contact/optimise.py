@@ -44,8 +44,7 @@ from vimiqp.solver import SolveOutcome, SolverSession, model_size
 
 log = logging.getLogger(__name__)
 
-CtoStatus = Literal["feasible", "infeasible", "time_limit", "error"]
-POLISH_SHARE = 0.15  # of a cost call's time, kept for the exact polish after the OA loop
+CtoStatus = Literal["feasible", "infeasible", "work_limit", "time_limit", "error"]
 
 
 @dataclass(frozen=True)
@@ -68,7 +67,12 @@ class CtoResult:
 
 
 def solve_cto(problem: CtoProblem, time_limit: float, solver: str = "highs") -> CtoResult:
-    """Solve ``problem`` within ``time_limit`` seconds.
+    """Solve ``problem``; ``time_limit`` is the seconds left to the whole command.
+
+    Every choice inside the call is bounded by deterministic work (the options' node,
+    round and candidate counts), never by the clock, so the answer does not depend on
+    the machine's speed. The clock only ends the call: one that reaches ``time_limit``
+    has status ``time_limit``, whatever it found, and the search then stops as a timeout.
 
     With ``exact_polish`` (the default) the model is first solved with a one-piece
     envelope: a relaxation of every finer envelope, so its infeasibility proves the
@@ -85,14 +89,20 @@ def solve_cto(problem: CtoProblem, time_limit: float, solver: str = "highs") -> 
     if o.exact_polish and o.mccormick_segments > o.coarse_segments:
         coarse = replace(problem, options=o.with_overrides(mccormick_segments=o.coarse_segments))
         result = _solve_once(coarse, deadline, solver, grasps)
-        if result.status == "infeasible" or result.polished:
-            return result
-        if time.perf_counter() >= deadline:
-            return result if result.status == "feasible" else replace(result, status="time_limit")
+        if result.status in ("infeasible", "time_limit") or result.polished:
+            return _clocked(result, deadline)
         grasps = ()  # every one was tried on the relaxation
         fine = _solve_once(problem, deadline, solver, grasps)
-        return min((result, fine), key=_rank) if problem.with_cost else fine
-    return _solve_once(problem, deadline, solver, grasps)
+        return _clocked(min((result, fine), key=_rank) if problem.with_cost else fine, deadline)
+    return _clocked(_solve_once(problem, deadline, solver, grasps), deadline)
+
+
+def _clocked(result: CtoResult, deadline: float) -> CtoResult:
+    """A call that ended past the command's deadline may have had a solve cut short by
+    the clock, so nothing it found counts: its status is ``time_limit``."""
+    if time.perf_counter() >= deadline and result.status != "time_limit":
+        return replace(result, status="time_limit")
+    return result
 
 
 def _rank(result: CtoResult) -> tuple[bool, bool, float]:
@@ -121,17 +131,14 @@ def _solve_once(problem: CtoProblem, deadline: float, solver: str,
     start = time.perf_counter()
     h = build_model(problem)
     built = _Built(start, time.perf_counter() - start, model_size(h.model))
-    session = SolverSession(h.model, solver)
+    session = SolverSession(h.model, solver, problem.options.mip_node_limit)
     if problem.with_cost:
-        # A share of the time is kept for the polish: a cost call that runs out of time
-        # should still return exact torques.
-        oa_deadline = deadline - POLISH_SHARE * (deadline - time.perf_counter())
-        outcome, bound, pool = _outer_approximation(h, problem, session, oa_deadline, grasps)
+        outcome, bound, pool = _outer_approximation(h, problem, session, deadline, grasps)
     else:
         held = _solve_by_grasp(h, problem, session, deadline, grasps, built)
         if held is not None:
             return held
-        outcome = session.solve(deadline - time.perf_counter(), rel_gap=1.0)
+        outcome = session.solve(time_left(deadline), rel_gap=1.0)
         bound, pool = (0.0 if outcome.has_solution else None), []
     if not outcome.has_solution:
         return CtoResult(_failed_status(outcome), None, solve_time=built.solve_time(),
@@ -144,26 +151,23 @@ def _solve_once(problem: CtoProblem, deadline: float, solver: str,
 
 
 def _failed_status(outcome: SolveOutcome) -> CtoStatus:
-    """A call without a solution: proved infeasible, a solver error, or out of time."""
-    if outcome.status == "infeasible":
-        return "infeasible"
+    """A call without a solution: proved infeasible, a solver error, its work budget spent
+    (``mip_node_limit``, HiGHS's QP iteration limit), or out of time."""
     if outcome.status == "error":
         log.warning("contact optimisation: %s", outcome.reason)
-        return "error"
-    return "time_limit"
+    return outcome.status if outcome.status in ("infeasible", "error", "work_limit") \
+        else "time_limit"
 
 
 def _polish_pool(h: ModelHandles, P: CtoProblem, session: SolverSession,  # noqa: N803
                  deadline: float, pool: Pool) -> bool:
     """Polish the loaded solution, then each next cheapest of ``pool`` until one polishes
-    (it is then loaded) or time runs out: the cheapest schedule may admit no exact
+    (it is then loaded) or the pool is spent: the cheapest schedule may admit no exact
     torques (one finger handing the weight to the other, which only the envelope
     allows); the next cheapest may."""
     if polish(h, P, session, deadline):
         return True
     for _, values in pool[1:]:
-        if time.perf_counter() >= deadline:
-            break
         restore_values(h, values)
         if polish(h, P, session, deadline):
             return True
@@ -175,8 +179,6 @@ def _solve_by_grasp(h: ModelHandles, P: CtoProblem, session: SolverSession,  # n
                     ) -> CtoResult | None:
     """The first of ``grasps`` that solves and polishes, as the call's result."""
     for grasp in grasps:
-        if time.perf_counter() >= deadline:
-            break
         envelope = _try_grasp(h, P, session, deadline, grasp)
         if envelope is not None:
             log.debug("constant grasp %s solved and polished", grasp.facets)
@@ -256,17 +258,15 @@ def _outer_approximation(h: ModelHandles, P: CtoProblem, session: SolverSession,
 def _master_loop(h: ModelHandles, P: CtoProblem, session: SolverSession,  # noqa: N803
                  deadline: float, binaries: list[pyo.Var], pool: Pool) -> float | None:
     """Masters and upper bounds until the gap is at most ``mip_gap``, ``oa_iterations``
-    rounds or the deadline; the best lower bound (``pool`` grows in place)."""
+    rounds; the best lower bound (``pool`` grows in place)."""
     bound = None
     for _ in range(P.options.oa_iterations):
-        if time.perf_counter() >= deadline:
-            break
         if pool:
             restore_values(h, pool[0][1])
         master = session.solve(time_left(deadline), rel_gap=1e-5, warm_start=bool(pool))
         if not master.has_solution:
             break
-        if master.bound is not None:  # a master stopped by the clock still has a dual bound
+        if master.bound is not None:  # a master stopped by its node limit still has a dual bound
             bound = master.bound if bound is None else max(bound, master.bound)
         keep_tangent_cuts_here(h)
         _add_to_pool(pool, *_upper_bound(h, session, deadline, binaries))
@@ -289,17 +289,13 @@ def _grasp_pool(h: ModelHandles, session: SolverSession, deadline: float,
     """The QP solutions of the constant grasps that have a schedule, cheapest first:
     upper bounds, and cuts, before the first master."""
     pool: Pool = []
-    for k, grasp in enumerate(grasps):
-        now = time.perf_counter()
-        if now >= deadline:
-            break
+    for grasp in grasps:
         # HiGHS's QP solver can stall on one grasp (seen: 20 s without progress on a
-        # squeeze), so none may take more than its share of half the time left.
-        until = min(deadline, now + 0.5 * (deadline - now) / (len(grasps) - k))
+        # squeeze); its iteration limit (solver.HIGHS_OPTIONS) stops it, not the clock.
         with _grasp_pinned(h, grasp):
-            if not _feasible_schedule(h, session, until).has_solution:
+            if not _feasible_schedule(h, session, deadline).has_solution:
                 continue
-            value, values = _upper_bound(h, session, until, binaries)
+            value, values = _upper_bound(h, session, deadline, binaries)
         log.debug("grasp %s: J %.6g", grasp.facets, value)
         _add_to_pool(pool, value, values)
     return pool

@@ -10,7 +10,6 @@ change to the model goes through ``vimiqp.contact.edits`` and is undone on retur
 from __future__ import annotations
 
 import logging
-import time
 from typing import Any, Literal
 
 import pyomo.environ as pyo
@@ -118,8 +117,6 @@ def _descend_cost(h: ModelHandles, P: CtoProblem, session: SolverSession,  # noq
     with slack_variables(h) as slacks:
         goal = _slack_goal(h, slacks, cost_weight=1.0, penalty=DESCENT_PENALTY)
         for _ in range(P.options.polish_rounds):
-            if time.perf_counter() >= deadline:
-                break
             keep_tangent_cuts_here(h)
             if _lowered_cost(h, P, session, deadline, radius, slacks, goal, best):
                 best, kept = cost_value(h), snapshot(h)

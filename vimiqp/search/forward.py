@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from vimiqp.constants import GRAVITY
 from vimiqp.contact import CtoResult, build_problem, solve_cto
 from vimiqp.geometry.collision import free_space
 from vimiqp.motion.proposals import Edge, EdgeTries
@@ -267,12 +268,14 @@ def _solve_range(search: _Search, first: int, stop: int, cost: bool) -> bool:
     boundary = search.trajectory.boundary(first)
     problem = build_problem(search.scenario, poses, o, first_step=first - offset,
                             boundary=boundary, with_cost=cost)
-    result = solve_cto(problem, min(search.remaining(), o.cto_time_limit), o.solver)
+    result = solve_cto(problem, search.remaining(), o.solver)
     search.cto_calls += 1
     log.debug("contact optimisation of steps %d..%d: %s in %.2f s", first, stop - 1,
               result.status, result.build_time + result.solve_time)
     search.cto_build += result.build_time
     search.cto_solve += result.solve_time
+    if result.status == "time_limit":  # the clock ends the whole search, never one motion
+        raise _OutOfTime
     if result.status == "feasible" and not _exact_enough(search, result):
         if cost:  # the cost polish failed: settle for an exact feasible solution
             log.debug("final cost solve not exact; solving for feasibility instead")
@@ -294,7 +297,7 @@ def _exact_enough(search: _Search, result: CtoResult) -> bool:
     if result.polished:
         return True
     shape = search.scenario.object
-    scale = shape.mass * 9.81 * shape.radius
+    scale = shape.mass * GRAVITY * shape.radius
     residual = result.torque_residual if result.torque_residual is not None else float("inf")
     return residual <= search.options.torque_tolerance * scale
 

@@ -22,6 +22,7 @@ import numpy as np
 from shapely.geometry import Point, Polygon
 from shapely.geometry.base import BaseGeometry
 
+from vimiqp.constants import GRAVITY
 from vimiqp.planfile import Plan, Step
 from vimiqp.verify import geometry as geo
 from vimiqp.verify.geometry import PoseLike as PoseLike  # re-exported, as before the split
@@ -31,7 +32,7 @@ if TYPE_CHECKING:  # only the type: no scenario or geometry code runs here
 
 log = logging.getLogger(__name__)
 
-G = 9.81  # m/s^2, also the normalisation of traversal plans (which have no gravity)
+G = GRAVITY  # m/s^2, also the normalisation of traversal plans (which have no gravity)
 
 # Thresholds. Lengths in m, angles in rad, forces in N, balances as fractions.
 ENDPOINT_TOL = 1e-6  # rule 1: first/last pose vs start/goal, position (m) and angle (rad)
