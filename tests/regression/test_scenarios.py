@@ -3,8 +3,10 @@
 Every scenario is planned once per session (two worker processes, no pictures), with the
 time limit its baseline entry records. Against the baseline: the status is the same (an
 unsolved search may end in timeout or infeasible, whichever the machine's speed gives); a
-`solved` plan passes the independent verifier (with its scenario) and its steps, contact
-calls and final objective stay within the tolerances stated in baseline.json. Wall-clock
+`solved` plan passes the independent verifier (with its scenario), takes exactly the
+baseline's steps and contact calls, and its final objective agrees to 1e-6 (the
+tolerances stated in baseline.json): decisions depend only on the scenario, the options
+and the seed, never on the machine's speed. Wall-clock
 time is never checked. After a deliberate change, ``make regression-update`` rewrites the
 baseline and the diff shows what changed.
 """
@@ -81,10 +83,10 @@ def test_status_matches_baseline(outcomes: dict[str, BatchRow], stem: str) -> No
 
 @pytest.mark.parametrize("stem", sorted(stem for stem, e in _baseline()["scenarios"].items()
                                         if e["status"] == "solved"))
-def test_solved_plan_is_verified_and_close_to_baseline(outcomes: dict[str, BatchRow],
+def test_solved_plan_is_verified_and_equals_baseline(outcomes: dict[str, BatchRow],
                                                        stem: str) -> None:
-    """Reached the goal, passes every physics rule, and took about as many steps and
-    contact solves, at about the same final cost, as the baseline."""
+    """Reached the goal, passes every physics rule, and took exactly the steps and
+    contact solves, at the same final cost, as the baseline."""
     base = _baseline()
     expected, tol = base["scenarios"][stem], base["tolerances"]
     row = outcomes[stem]

@@ -30,14 +30,17 @@ BASELINE = Path(__file__).resolve().parent / "baseline.json"
 FORMAT = "vimiqp.regression/1"
 SEED = 0
 WORKERS = 2  # CI machines have 2 cores: two plans at a time halve the wall time
-DISCOVERY_LIMIT_S = 60.0
+# Decisions depend only on the scenario, options and seed (the clock only ends a command),
+# so the limit is generous: a loaded machine takes longer but plans the same.
+DISCOVERY_LIMIT_S = 300.0
 TIMEOUT_LIMIT_S = 20.0
-# Stated tolerances of the comparison (tests/regression/test_scenarios.py):
-# a count may differ by the larger of `rel` x baseline and `abs`.
+# Stated tolerances of the comparison (tests/regression/test_scenarios.py): a value may
+# differ by the larger of `rel` x baseline and `abs`. Steps and calls are exact; the final
+# objective differs only by the rounding of a solver's floating point.
 TOLERANCES: dict[str, dict[str, float]] = {
-    "steps": {"rel": 0.5, "abs": 10},
-    "cto_calls": {"rel": 0.5, "abs": 10},
-    "objective": {"rel": 0.5, "abs": 1e-3},
+    "steps": {"rel": 0.0, "abs": 0},
+    "cto_calls": {"rel": 0.0, "abs": 0},
+    "objective": {"rel": 1e-6, "abs": 1e-9},
 }
 
 
@@ -71,14 +74,14 @@ def run(files: list[Path], limits: dict[str, float], out: Path) -> list[BatchRow
 def baseline_from_rows(files: list[Path], rows: list[BatchRow]) -> dict[str, Any]:
     """The baseline: per file stem, the expected outcome and the limit it is checked with.
 
-    Only what the test compares is kept, rounded, so that a re-run of an unchanged planner
-    gives an unchanged file (times and the counts of a timeout depend on the machine)."""
+    Only what the test compares is kept, so that a re-run of an unchanged planner gives an
+    unchanged file (times and the counts of a timeout depend on the machine)."""
     entries: dict[str, Any] = {}
     for f, r in zip(files, rows, strict=True):
         entry: dict[str, Any] = {"scenario": r.scenario, "status": r.status}
         if r.status == "solved":
             entry.update(time_limit_s=DISCOVERY_LIMIT_S, steps=r.steps, cto_calls=r.cto_calls,
-                         objective=None if r.objective is None else float(f"{r.objective:.6g}"),
+                         objective=r.objective,
                          verified=r.verified)
         else:
             entry["time_limit_s"] = TIMEOUT_LIMIT_S if r.status == "timeout" \

@@ -1,0 +1,64 @@
+"""Same scenario, options and seed: the same plan, on a fast or a slow machine.
+
+The solver is slowed artificially (every solve sleeps four times its own duration, a
+machine five times slower) and the plans are compared step by step, exactly: no choice of
+the search or of a contact call may depend on the clock (issue #14). One sagittal and one
+traversal scenario. The time limit is generous, as the clock may only end a command.
+Before the work budgets, the corridor's plan changed at step 64 under this test (seen with
+a tenfold slowdown, at commit 2c6c522's contact level)."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from vimiqp.planfile import Plan
+from vimiqp.scenario.reader import load_scenario
+from vimiqp.search import plan
+from vimiqp.solver import SolverSession
+
+pytestmark = pytest.mark.slow
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+SLOWDOWN = 4.0  # extra seconds slept per second a solve took (a machine 5x slower)
+
+
+def _plan(name: str) -> Plan:
+    scenario = load_scenario(SCENARIOS / name)
+    options = scenario.planner.with_overrides(time_limit=600.0)
+    return plan(scenario, options, np.random.default_rng(options.seed))
+
+
+def _slowed(monkeypatch: pytest.MonkeyPatch) -> list[float]:
+    """Make every solve take three times as long; return the list of added sleeps."""
+    original = SolverSession.solve
+    slept: list[float] = []
+
+    def slow_solve(self: SolverSession, *args: Any, **kwargs: Any) -> Any:
+        start = time.perf_counter()
+        outcome = original(self, *args, **kwargs)
+        pause = SLOWDOWN * (time.perf_counter() - start)
+        time.sleep(pause)
+        slept.append(pause)
+        return outcome
+
+    monkeypatch.setattr(SolverSession, "solve", slow_solve)
+    return slept
+
+
+@pytest.mark.parametrize("name", ["corridor.yaml", "unpeg-traversal.yaml"])
+def test_a_slower_solver_gives_the_same_plan(monkeypatch: pytest.MonkeyPatch,
+                                             name: str) -> None:
+    fast = _plan(name)
+    slept = _slowed(monkeypatch)
+    slow = _plan(name)
+    assert sum(slept) > 0.5  # the slowdown really happened
+    assert fast.status == slow.status == "solved"
+    assert slow.steps == fast.steps
+    assert slow.node_path == fast.node_path
+    assert slow.stats.search is not None and fast.stats.search is not None
+    assert slow.stats.search.cto_calls == fast.stats.search.cto_calls
+    assert slow.stats.search.final_cto == fast.stats.search.final_cto
