@@ -1,5 +1,7 @@
 """The contact level on a given object motion (``plan_contacts``): the paper's strategy
-for the sagittal unpeg (Sec. V, Fig. 8a), which the search does not find in time."""
+for the sagittal unpeg (Sec. V, Fig. 8a). The search finds such a plan itself through
+supported pivots (53 steps, 13 contact calls: tests/regression/baseline.json); these tests
+check the strategy apart from the search, and why the bar is laid across the hole."""
 
 from __future__ import annotations
 
