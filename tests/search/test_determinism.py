@@ -1,11 +1,11 @@
 """Same scenario, options and seed: the same plan, on a fast or a slow machine.
 
-The solver is slowed artificially (every solve sleeps four times its own duration, a
-machine five times slower) and the plans are compared step by step, exactly: no choice of
+The solver is slowed artificially (every solve sleeps ten times its own duration, a
+machine eleven times slower) and the plans are compared step by step, exactly: no choice of
 the search or of a contact call may depend on the clock (issue #14). One sagittal and one
 traversal scenario. The time limit is generous, as the clock may only end a command.
-Before the work budgets, the corridor's plan changed at step 64 under this test (seen with
-a tenfold slowdown, at commit 2c6c522's contact level)."""
+Before the work budgets (commit ca6f7e1), the corridor's plan changed at step 64 under
+this test; with a fourfold slowdown it did not, hence ten."""
 
 from __future__ import annotations
 
@@ -23,7 +23,7 @@ from vimiqp.solver import SolverSession
 
 pytestmark = pytest.mark.slow
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
-SLOWDOWN = 4.0  # extra seconds slept per second a solve took (a machine 5x slower)
+SLOWDOWN = 10.0  # extra seconds slept per second a solve took (a machine 11x slower)
 
 
 def _plan(name: str) -> Plan:
