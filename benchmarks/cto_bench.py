@@ -4,7 +4,7 @@ Run: ``.venv/bin/python benchmarks/cto_bench.py [RUNS] [STEPS ...]``. The 0.2 x 
 scenarios/peg.yaml is carried through the air (never touching floor or ceiling), drifting
 left by 0.3 m and turning by up to 10 degrees, with 2 fingers; feasibility calls, the
 median of RUNS (default 3) per length, time limit 120 s per call; then final-cost calls
-at 20 steps: the lift and the pivot of the 0.2 m square of tests/test_contact.py, and
+at 20 steps: the lift and the pivot of the 0.2 m square of tests/contact/test_contact.py, and
 the carry of the peg. Each solve is timed and labelled by phase: a constant grasp (facets pinned,
 ``vimiqp.contact.schedules``), the one-piece ("coarse") MILP, the exact polish LPs, and
 the full ``mccormick_segments`` MILP when the polish fails. "solver s" is wall time of the
@@ -32,8 +32,8 @@ from vimiqp.solver import SolveOutcome, SolverSession
 
 ROOT = Path(__file__).resolve().parents[1]
 PEG = ROOT / "scenarios" / "peg.yaml"
-sys.path.insert(0, str(ROOT / "tests"))  # the square scenes the contact tests use
-from square_scenes import lift, pivot, square_scenario  # noqa: E402
+sys.path.insert(0, str(ROOT))  # the square scenes the contact tests use, tests/scenes.py
+from tests.scenes import lift, pivot, square_scenario  # noqa: E402
 
 TIME_LIMIT = 120.0
 

@@ -1,8 +1,12 @@
-"""The 0.2 m square of the contact-level tests, and its hand-made trajectories.
+"""The 0.2 m square in a 2 x 1 m box: the one definition every test and cto_bench uses.
 
-Shared by tests/test_contact.py, test_grasps.py, test_solver.py and
-benchmarks/cto_bench.py (which reproduces the final-cost table of docs/performance.md).
+In Python (``SQUARE``, ``BOX``, ``square_scenario``), as YAML text for the file-level tests
+(``SQUARE_TEXT``, ``BOX_TEXT``, ``square_in_box``), and the hand-made trajectories of the
+contact-level tests (``lift``, ``pivot``; benchmarks/cto_bench.py reproduces the final-cost
+table of docs/performance.md with them). The box's floor is y = 0, x in [-1, 1]; the
+square is centred on its body origin, so it rests on the floor at y = 0.1.
 Poses are (x, y, theta) in metres and radians, world frame, ``dt`` apart.
+Use: ``from tests.scenes import SQUARE`` (the repository root is on sys.path).
 """
 
 from __future__ import annotations
@@ -14,7 +18,16 @@ import numpy as np
 from vimiqp.scenario import Environment, Fingers, ObjectShape, Plane, Pose, Scenario
 
 SQUARE = ((-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1))  # facets 0 bottom .. 3 left
-BOX = Environment(boundary=((-1.0, 0.0), (1.0, 0.0), (1.0, 1.0), (-1.0, 1.0)))
+BOX_OUTLINE = ((-1.0, 0.0), (1.0, 0.0), (1.0, 1.0), (-1.0, 1.0))
+BOX = Environment(boundary=BOX_OUTLINE)
+SQUARE_TEXT = "[[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]"  # SQUARE in YAML
+BOX_TEXT = "[[-1, 0], [1, 0], [1, 1], [-1, 1]]"  # BOX_OUTLINE in YAML
+
+
+def rectangle(width: float, height: float) -> tuple[tuple[float, float], ...]:
+    """A width x height rectangle centred on the body origin, counter-clockwise."""
+    w, h = width / 2, height / 2
+    return ((-w, -h), (w, -h), (w, h), (-w, h))
 
 
 def square_scenario(environment: Environment = BOX, mass: float = 0.1,
@@ -24,6 +37,19 @@ def square_scenario(environment: Environment = BOX, mass: float = 0.1,
     return Scenario(name="square", plane=plane, object=ObjectShape(SQUARE, mass=mass),
                     environment=environment, start=rest, goal=rest,
                     fingers=Fingers(count=2, max_force=10.0))
+
+
+def square_in_box(name: str, goal: str = "[0, 0.1, 0]") -> str:
+    """The YAML text of the scene named ``name``: the square at rest at x = 0 ending at
+    ``goal`` (sagittal plane, the format's defaults for everything else)."""
+    return (f"name: {name}\n"
+            "plane: sagittal\n"
+            "object:\n"
+            f"  vertices: {SQUARE_TEXT}\n"
+            "environment:\n"
+            f"  boundary: {BOX_TEXT}\n"
+            "start: [0, 0.1, 0]\n"
+            f"goal: {goal}\n")
 
 
 def lift(steps: int, y0: float = 0.4, dy: float = 0.015) -> np.ndarray:

@@ -6,7 +6,7 @@ physics code, so the verifier and the renderer can be tested against known truth
 
 The object is always a 0.2 m square (body frame centred on its centre of mass), mass 0.1 kg,
 inertia m (a^2 + b^2) / 12. Facets: 0 bottom, 1 right, 2 top, 3 left (CCW vertices).
-Use: ``from synthetic_plans import block_carried`` (pytest puts tests/ on sys.path).
+Use: ``from tests.synthetic_plans import block_carried``.
 """
 
 from __future__ import annotations
@@ -14,12 +14,12 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from tests.scenes import SQUARE  # the same square: half side HALF
 from vimiqp.planfile import ContactForce, FingerState, Plan, PlanObject, PlanStats, Step
 
 G = 9.81  # m/s^2
 MASS = 0.1  # kg
 HALF = 0.1  # m, half the side of the square
-SQUARE = ((-HALF, -HALF), (HALF, -HALF), (HALF, HALF), (-HALF, HALF))
 INERTIA = MASS * (2 * HALF) ** 2 * 2 / 12  # kg m^2, uniform square about its centre
 DT = 0.1  # s
 OFF = (0.0, 0.0)

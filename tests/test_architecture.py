@@ -6,7 +6,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from architecture import import_graph, violations
+
+from tests.architecture import import_graph, violations
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -9,10 +9,8 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
+from tests.paths import BAD, ROOT
 from vimiqp.cli.main import cli
-
-ROOT = Path(__file__).resolve().parent.parent
-BAD = Path(__file__).parent / "data" / "bad"
 
 
 def run(*args: str):

@@ -7,9 +7,10 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-import synthetic_plans as sp
 from click.testing import CliRunner
 
+from tests import synthetic_plans as sp
+from tests.scenes import SQUARE_TEXT
 from vimiqp.cli.main import cli
 from vimiqp.planfile import Plan, plan_to_dict, write_plan
 
@@ -92,16 +93,16 @@ def test_malformed_plan_exits_2_with_one_line(case: tuple[str, str], tmp_path: P
     assert "Traceback" not in err + out
 
 
-SCENARIO = """\
+SCENARIO = f"""\
 name: synthetic-carried
 plane: sagittal
 object:
-  vertices: [[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]
+  vertices: {SQUARE_TEXT}
   mass: 0.1
 environment:
   boundary: [[-0.5, 0], [0.5, 0], [0.5, 1.5], [-0.5, 1.5]]
 start: [0, 0.3, 0]
-goal: [0, {goal_y}, 0]
+goal: [0, {{goal_y}}, 0]
 """
 
 

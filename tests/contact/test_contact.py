@@ -12,10 +12,10 @@ import math
 
 import numpy as np
 import pytest
-from square_scenes import lift as _lift
-from square_scenes import pivot as _pivot
-from square_scenes import square_scenario as _scenario
 
+from tests.scenes import lift as _lift
+from tests.scenes import pivot as _pivot
+from tests.scenes import square_scenario as _scenario
 from vimiqp.contact import CtoProblem, CtoResult, FingerBoundary, build_problem, solve_cto
 from vimiqp.contact.decode import ContactSolution
 from vimiqp.options import PlannerOptions

@@ -7,10 +7,10 @@ same balances as every other solve), when none works the MILP must still decide.
 from __future__ import annotations
 
 import numpy as np
-from square_scenes import lift as _lift
-from square_scenes import square_scenario as _scenario
-from test_contact import _assert_balanced, _solve
 
+from tests.contact.test_contact import _assert_balanced, _solve
+from tests.scenes import lift as _lift
+from tests.scenes import square_scenario as _scenario
 from vimiqp.contact import FingerBoundary, build_problem
 from vimiqp.contact.grasps import grasp_schedules
 from vimiqp.options import PlannerOptions

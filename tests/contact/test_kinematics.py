@@ -11,6 +11,7 @@ import math
 import numpy as np
 import pytest
 
+from tests.scenes import BOX, SQUARE
 from vimiqp.contact import build_problem
 from vimiqp.contact.kinematics import (
     backward_second_difference,
@@ -20,7 +21,7 @@ from vimiqp.contact.kinematics import (
     object_kinematics,
 )
 from vimiqp.options import PlannerOptions
-from vimiqp.scenario import Environment, ObjectShape, Pose, Scenario
+from vimiqp.scenario import ObjectShape, Pose, Scenario
 
 DT = 0.1
 
@@ -88,11 +89,9 @@ def test_rectangle_inertia(width: float, height: float, mass: float) -> None:
 
 def test_problem_carries_the_same_kinematics() -> None:
     """build_problem uses these kinematics: a lift of 1 cm, 3 cm, 6 cm gives 1 m/s^2."""
-    square = ((-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1))
-    box = Environment(boundary=((-1.0, 0.0), (1.0, 0.0), (1.0, 1.0), (-1.0, 1.0)))
     rest = Pose(0.0, 0.4, 0.0)
-    scenario = Scenario(name="lift", plane="sagittal", object=ObjectShape(square, mass=0.1),
-                        environment=box, start=rest, goal=rest)
+    scenario = Scenario(name="lift", plane="sagittal", object=ObjectShape(SQUARE, mass=0.1),
+                        environment=BOX, start=rest, goal=rest)
     poses = np.array([[0.0, 0.4 + dy, 0.0] for dy in (0.0, 0.01, 0.03, 0.06)])
     problem = build_problem(scenario, poses, PlannerOptions())
     assert problem.acceleration[:, 1] == pytest.approx([0.0, 1.0, 1.0, 1.0])

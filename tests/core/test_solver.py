@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 import pyomo.environ as pyo
-from square_scenes import square_scenario as _scenario
 
+from tests.scenes import square_scenario as _scenario
 from vimiqp.contact import build_model, build_problem
 from vimiqp.options import PlannerOptions
 from vimiqp.solver import SolverSession

@@ -10,6 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Point, Polygon
 
+from tests.scenes import SQUARE
 from vimiqp.geometry.cfree import cfree_slice, slice_angles
 from vimiqp.geometry.collision import free_space, object_polygon
 from vimiqp.geometry.polygons import rotation
@@ -57,9 +58,8 @@ def test_block_resting_on_the_floor_is_free_and_sinking_is_not():
 
 
 def test_obstacle_makes_a_hole_of_the_minkowski_size():
-    square = ((-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1))
     obstacle = ((0.9, 0.9), (1.1, 0.9), (1.1, 1.1), (0.9, 1.1))
-    free = cfree_slice(box_scenario(square, 2.0, 2.0, [obstacle]), 0.0)
+    free = cfree_slice(box_scenario(SQUARE, 2.0, 2.0, [obstacle]), 0.0)
     # shrunk box 1.8 x 1.8 minus the obstacle grown by the square: 0.4 x 0.4
     assert free.area == pytest.approx(1.8 * 1.8 - 0.4 * 0.4, abs=1e-9)
     assert len(free.interiors) == 1

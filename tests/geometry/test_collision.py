@@ -7,12 +7,13 @@ import math
 import pytest
 from shapely.geometry import MultiPolygon, Polygon, box
 
+from tests.scenes import BOX
+from tests.scenes import SQUARE as SQUARE_OUTLINE
 from vimiqp.errors import GeometryError
 from vimiqp.geometry.collision import free_space, object_polygon, penetration_depth, pose_is_free
 from vimiqp.scenario import Environment, ObjectShape, Pose
 
-BOX = Environment(((-1.0, 0.0), (1.0, 0.0), (1.0, 1.0), (-1.0, 1.0)))
-SQUARE = ObjectShape(((-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1)))
+SQUARE = ObjectShape(SQUARE_OUTLINE)
 FREE = free_space(BOX)
 
 

@@ -15,10 +15,11 @@ from typing import Any
 
 import numpy as np
 import pytest
-import synthetic_plans
 from click.testing import CliRunner
 from PIL import Image
 
+from tests import synthetic_plans
+from tests.scenes import SQUARE
 from vimiqp.cli.main import cli
 from vimiqp.geometry.polygons import rotation, to_world
 from vimiqp.planfile import ContactForce, FingerState, Plan, PlanObject, PlanStats, Step, write_plan
@@ -27,7 +28,6 @@ from vimiqp.render.animation import draw_animation, frame_state, frame_times
 from vimiqp.render.plan import contact_switches, draw_storyboard, key_frames
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
-SQUARE = ((-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1))
 T_SHAPE = ((-0.15, 0.05), (-0.15, 0.0), (-0.03, 0.0), (-0.03, -0.2), (0.03, -0.2),
            (0.03, 0.0), (0.15, 0.0), (0.15, 0.05))
 FLOOR_WORLD = ((-0.6, 0.0), (0.8, 0.0), (0.8, 0.6), (-0.6, 0.6))

@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 from shapely.geometry import Point, box
 
+from tests.paths import SCENARIOS
+from tests.scenes import SQUARE, SQUARE_TEXT
 from vimiqp.errors import GeometryError
 from vimiqp.options import PlannerOptions
 from vimiqp.roadmap import (
@@ -26,9 +27,7 @@ from vimiqp.roadmap import (
 from vimiqp.scenario import Environment, ObjectShape, Pose, Scenario
 from vimiqp.scenario.reader import load_scenario
 
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 PAPER = ("block-pivot", "corridor", "peg", "t-unpeg", "unpeg", "unpeg-traversal")
-SQUARE = ((-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1))
 CORRIDOR_RECT = ((-0.0975, -0.39), (0.0975, -0.39), (0.0975, 0.39), (-0.0975, 0.39))
 CORRIDOR = ((1, 0), (1, 1), (0.25, 1), (0, 0.6), (-0.25, 1), (-1, 1), (-1, 0), (-0.25, 0),
             (0, 0.4), (0.25, 0))
@@ -198,11 +197,11 @@ def test_paper_scenarios_connect_start_and_goal(name):
     assert np.all(np.diff(values.node_value[list(region_path)]) < 0)
 
 
-SPLIT_BOX = """\
+SPLIT_BOX = f"""\
 name: split-box
 plane: sagittal
 object:
-  vertices: [[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]
+  vertices: {SQUARE_TEXT}
 environment:
   boundary: [[0, 0], [2, 0], [2, 1], [0, 1]]
   obstacles: [[[0.95, 0], [1.05, 0], [1.05, 1], [0.95, 1]]]

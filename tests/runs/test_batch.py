@@ -13,8 +13,8 @@ import os
 from pathlib import Path
 
 from click.testing import CliRunner
-from scene_text import square_in_box
 
+from tests.scenes import square_in_box
 from vimiqp.cli.main import cli
 from vimiqp.runs.batch import BatchJob, BatchRow, exit_status, plan_job, run_batch, write_summary
 

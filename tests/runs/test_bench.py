@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from tests.paths import SCENARIOS
 from vimiqp.geometry.collision import free_space, pose_is_free
 from vimiqp.options import PlannerOptions
 from vimiqp.render.complexity import draw_complexity
@@ -32,7 +33,7 @@ from vimiqp.runs.bench import (
 from vimiqp.runs.report import ablation_markdown, summary_markdown
 from vimiqp.scenario.reader import load_scenario
 
-CORRIDOR = Path(__file__).parent.parent / "scenarios" / "corridor.yaml"
+CORRIDOR = SCENARIOS / "corridor.yaml"
 
 
 def _run(status: str, time_s: float, seed: int = 0, variant: str = "default",

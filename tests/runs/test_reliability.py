@@ -22,6 +22,8 @@ from click.testing import CliRunner
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from tests.paths import ROOT
+from tests.scenes import BOX_TEXT, SQUARE_TEXT
 from vimiqp.cli.main import cli
 from vimiqp.geometry.polygons import centroid, counter_clockwise
 from vimiqp.planfile import STATUSES
@@ -29,7 +31,6 @@ from vimiqp.scenario import Environment, Fingers, ObjectShape, Pose, Scenario
 from vimiqp.search.forward import plan
 from vimiqp.verify import verify_plan
 
-ROOT = Path(__file__).resolve().parent.parent
 VIMIQP = Path(sys.executable).with_name("vimiqp")
 # The sagittal unpeg is the slowest task (about 26 s on the 2-core machine, docs/
 # performance.md): it is still planning when interrupted after 4 s, and a 3 s limit always
@@ -109,7 +110,7 @@ def test_missing_solver_is_one_line_naming_it(tmp_path: Path) -> None:
     assert "Traceback" not in result.stderr
 
 
-SQUARE = "[[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]"
+SQUARE = SQUARE_TEXT
 
 
 def _scenario_file(folder: Path, name: str, boundary: str, start: str, goal: str,
@@ -136,7 +137,7 @@ def test_no_path_names_the_slices_in_file_and_summary(tmp_path: Path) -> None:
 def test_infeasible_counts_rejections_per_reason(tmp_path: Path) -> None:
     """A 50 kg block against floor friction (49 N) and two 10 N fingers: every motion is
     rejected by the contact optimisation, and both the file and the summary say so."""
-    file = _scenario_file(tmp_path, "heavy", "[[-1, 0], [1, 0], [1, 1], [-1, 1]]",
+    file = _scenario_file(tmp_path, "heavy", BOX_TEXT,
                           "[0, 0.1, 0]", "[0.15, 0.1, 0]", extra="  mass: 50\n")
     result = CliRunner().invoke(cli, ["plan", file, "--out", str(tmp_path), "--no-render"])
     assert result.exit_code == 1

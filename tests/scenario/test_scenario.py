@@ -3,14 +3,14 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from scene_text import square_in_box
 from shapely.geometry import box as _box
 
+from tests.paths import BAD, SCENARIOS
+from tests.scenes import BOX_TEXT, SQUARE_TEXT, square_in_box
 from vimiqp.errors import ScenarioError
 from vimiqp.geometry.collision import free_space, object_polygon, penetration_depth
 from vimiqp.geometry.polygons import signed_area
@@ -19,14 +19,13 @@ from vimiqp.scenario import Fingers, Friction, Scenario
 from vimiqp.scenario.checks import parse_scenario
 from vimiqp.scenario.reader import load_scenario
 
-BAD = Path(__file__).parent / "data" / "bad"
 SHIPPED = {"block-pivot", "corridor", "peg", "t-unpeg", "unpeg", "unpeg-traversal"}
 
 TINY = square_in_box("tiny", goal="[0.5, 0.1, 90]")
 
 
 def shipped(name: str) -> Scenario:
-    return load_scenario(Path(__file__).parent.parent / "scenarios" / f"{name}.yaml")
+    return load_scenario(SCENARIOS / f"{name}.yaml")
 
 
 def bounds(scenario: Scenario, which: str) -> tuple[float, ...]:
@@ -125,7 +124,7 @@ def test_defaults_of_a_minimal_file():
 
 
 def test_clockwise_outline_is_stored_counter_clockwise():
-    text = TINY.replace("[[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]",
+    text = TINY.replace(SQUARE_TEXT,
                         "[[-0.1, 0.1], [0.1, 0.1], [0.1, -0.1], [-0.1, -0.1]]")
     scenario = parse_scenario(text, "cw.yaml")
     assert signed_area(scenario.object.vertices) > 0
@@ -150,8 +149,7 @@ def test_obstacles_inside_the_boundary_are_kept_counter_clockwise():
 
 # --- bad input: one case per kind of violation ---
 
-VERTS = "[[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]]"
-BOUNDARY = "[[-1, 0], [1, 0], [1, 1], [-1, 1]]"
+VERTS, BOUNDARY = SQUARE_TEXT, BOX_TEXT  # as square_in_box writes them
 BAD_EDITS = [
     # (case, old text, new text, key in the message, words in the message)
     ("unknown top key", "goal:", "gaol: [0, 0, 0]\ngoal:", "gaol", "did you mean 'goal'"),

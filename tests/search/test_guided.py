@@ -8,13 +8,13 @@ from pathlib import Path
 
 import numpy as np
 
+from tests.paths import SCENARIOS
 from vimiqp.geometry.collision import free_space
 from vimiqp.motion.sampling import first_collision, knots, pivot_motion, vertex_supports
 from vimiqp.scenario.reader import load_scenario
 from vimiqp.search.forward import plan_contacts
 from vimiqp.verify import verify_plan
 
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 RIM = np.array([-0.1101, 0.0])  # the hole's left rim corner
 
 

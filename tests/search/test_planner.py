@@ -8,19 +8,17 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
+from tests.scenes import BOX, SQUARE
 from vimiqp.cli.main import cli
 from vimiqp.scenario import Environment, Fingers, ObjectShape, Pose, Scenario
 from vimiqp.search.forward import plan
 from vimiqp.verify import verify_plan
 
-SQUARE = ((-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1))
-BOX = ((-1.0, 0.0), (1.0, 0.0), (1.0, 1.0), (-1.0, 1.0))
-
 
 def _slide(mass: float = 0.1, time_limit: float = 60.0, max_samples: int = 20) -> Scenario:
     """A 0.2 m square pushed 0.15 m to the right along the floor of a box."""
     base = Scenario(name="slide", plane="sagittal", object=ObjectShape(SQUARE, mass),
-                    environment=Environment(BOX), start=Pose(0.0, 0.1, 0.0),
+                    environment=BOX, start=Pose(0.0, 0.1, 0.0),
                     goal=Pose(0.15, 0.1, 0.0))
     opts = base.planner.with_overrides(time_limit=time_limit, max_samples=max_samples)
     return dataclasses.replace(base, planner=opts)

@@ -7,8 +7,8 @@ import json
 import math
 
 import pytest
-import synthetic_plans as sp
 
+from tests import synthetic_plans as sp
 from vimiqp.planfile import ContactForce, FingerState, Plan
 from vimiqp.scenario import Environment, ObjectShape, Pose, Scenario
 from vimiqp.verify import Verification, verify_plan

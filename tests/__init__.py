@@ -1,0 +1,4 @@
+"""The tests, laid out like the package: tests/<stage>/ holds the tests of vimiqp/<stage>/.
+
+Shared helpers are modules of this package, imported as ``tests.scenes`` and so on (the
+repository root is on sys.path: pyproject.toml's pytest ``pythonpath``)."""
