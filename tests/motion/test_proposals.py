@@ -1,0 +1,156 @@
+"""The try order of a roadmap edge (vimiqp.motion.proposals.EdgeTries), pinned down.
+
+Tries come in pairs (the planner rests the object before the odd one of each pair);
+by default the pairs are straight, pivot, then random. A sagittal edge that turns an
+object touching nothing first tries the two supported pivots. A pair's deterministic
+motion is made once; random tries draw anew. Regions here are hand-made boxes of
+body-origin positions; the object is the 0.2 m square of tests/scenes.py.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from shapely.geometry import Point, box
+
+from tests.scenes import BOX, square_scenario
+from vimiqp.geometry.collision import free_space
+from vimiqp.geometry.polygons import to_world
+from vimiqp.motion.proposals import Edge, EdgeTries
+from vimiqp.options import PlannerOptions
+from vimiqp.roadmap import Region
+from vimiqp.scenario import Environment, Pose
+
+TURN = math.pi / 4
+HALF_DIAGONAL = 0.1 * math.sqrt(2)
+# A 0.3 m ledge on the right of the box: its corner (0.3, 0.3) is where the square can
+# rest a vertex to pivot about while it is in the air.
+LEDGE = Environment(BOX.boundary, (((0.3, 0.0), (1.0, 0.0), (1.0, 0.3), (0.3, 0.3)),))
+ON_FLOOR = (0.0, 0.1, 0.0)
+IN_AIR = (0.2, 0.6, 0.0)
+DEFAULT = ["straight", "straight", "pivot", "pivot"]
+AIRBORNE = ["support0", "support0", "support1", "support1"] + DEFAULT
+
+
+def _region(theta: float, x0: float, y0: float, x1: float, y1: float, index: int = 0
+            ) -> Region:
+    polygon = box(x0, y0, x1, y1)
+    return Region(index, index, theta, polygon, (polygon.centroid.x, polygon.centroid.y))
+
+
+HERE = _region(0.0, -0.9, 0.1, 0.9, 0.9)  # the square's C-free at theta = 0 in the box
+TURNED = _region(TURN, -1 + HALF_DIAGONAL, HALF_DIAGONAL, 1 - HALF_DIAGONAL, 1 - HALF_DIAGONAL, 1)
+RIGHT = _region(0.0, 0.3, 0.1, 0.9, 0.9, 1)  # the right part of HERE, same orientation
+
+
+def _tries(current: tuple[float, float, float], there: Region = TURNED,
+           environment: Environment = BOX, goal: Pose | None = None, seed: int = 0,
+           **options: object) -> EdgeTries:
+    scenario = square_scenario(environment)
+    if goal is not None:
+        scenario = dataclasses.replace(scenario, goal=goal)
+    edge = Edge(scenario, PlannerOptions().with_overrides(**options), free_space(environment),
+                HERE, HERE if goal is not None else there, goal is not None)
+    return EdgeTries(edge, current, np.random.default_rng(seed))
+
+
+def _kinds(tries: EdgeTries, count: int = 12) -> list[str]:
+    return [tries.kind(attempt) for attempt in range(count)]
+
+
+def _vertices(pose: np.ndarray) -> np.ndarray:
+    return to_world(np.asarray(square_scenario().object.vertices, dtype=float), tuple(pose))
+
+
+# --- the order of the kinds ---
+
+
+def test_turn_of_an_object_on_the_floor_tries_straight_pivot_then_random() -> None:
+    assert _kinds(_tries(ON_FLOOR)) == DEFAULT + ["random"] * 8
+
+
+def test_turn_of_an_object_in_the_air_tries_both_supports_first() -> None:
+    assert _kinds(_tries(IN_AIR)) == AIRBORNE + ["random"] * 4
+
+
+def test_object_in_the_air_that_does_not_turn_has_no_support_tries() -> None:
+    assert _kinds(_tries(IN_AIR, there=RIGHT)) == DEFAULT + ["random"] * 8
+
+
+def test_traversal_plane_has_no_support_tries() -> None:
+    """Without gravity nothing has to carry the object's weight while it turns."""
+    scenario = square_scenario(plane="traversal")
+    edge = Edge(scenario, PlannerOptions(), free_space(BOX), HERE, TURNED, False)
+    assert _kinds(EdgeTries(edge, IN_AIR, np.random.default_rng(0))) == DEFAULT + ["random"] * 8
+
+
+@pytest.mark.parametrize("current", [ON_FLOOR, IN_AIR])
+def test_without_pivot_samples_only_the_straight_pair_comes_first(current) -> None:
+    tries = _tries(current, pivot_samples=False)
+    assert _kinds(tries) == ["straight", "straight"] + ["random"] * 10
+
+
+def test_goal_edge_turns_to_the_goal_orientation() -> None:
+    """The final edge's orientation is the goal's, not the (same) region's."""
+    assert _kinds(_tries(IN_AIR, goal=Pose(0.2, 0.6, TURN))) == AIRBORNE + ["random"] * 4
+    assert _kinds(_tries(IN_AIR, goal=Pose(0.5, 0.6, 0.0))) == DEFAULT + ["random"] * 8
+
+
+# --- the motions of the tries ---
+
+
+def test_a_pair_shares_its_motion_and_random_tries_draw_anew() -> None:
+    tries = _tries(IN_AIR, environment=LEDGE)
+    for first in (0, 2, 4):  # support0, support1, straight: all collision-free here
+        motion = tries.motion(first)
+        assert motion is not None and tries.motion(first + 1) is motion
+    tries = _tries(IN_AIR, there=RIGHT)  # no turn: every random motion is free in the box
+    random = [tries.motion(4), tries.motion(4), tries.motion(5)]
+    assert all(m is not None for m in random)
+    assert len({m.via for m in random if m is not None}) == 3
+
+
+def test_supports_turn_about_the_ledge_corner_resting_pose_first() -> None:
+    """support0 sets the square on the ledge (both bottom vertices on it), support1 hangs
+    it by its bottom-right vertex; each then turns with that vertex on the corner."""
+    tries = _tries(IN_AIR, environment=LEDGE)
+    corner = np.array([0.3, 0.3])
+    for attempt, vertex, via in ((0, 0, (0.4, 0.4, 0.0)), (2, 1, (0.2, 0.4, 0.0))):
+        motion = tries.motion(attempt)
+        assert motion is not None and motion.kind == "pivot"
+        assert motion.via == pytest.approx(via)
+        turning = [p for p in motion.poses if p[2] > 1e-9]
+        assert turning and all(np.allclose(_vertices(p)[vertex], corner, atol=1e-9)
+                               for p in turning)
+        assert motion.target[2] == pytest.approx(TURN)
+        assert TURNED.polygon.covers(Point(motion.target[:2]))
+
+
+def test_pivot_on_the_floor_keeps_a_bottom_vertex_in_place() -> None:
+    """Turning CCW on the floor can only be about the bottom-left vertex (-0.1, 0)."""
+    tries = _tries(ON_FLOOR)
+    assert tries.motion(0) is None  # turning on the spot would sink a corner in the floor
+    motion = tries.motion(2)
+    assert motion is not None and motion.kind == "pivot"
+    assert all(np.allclose(_vertices(p)[0], (-0.1, 0.0), atol=1e-9) for p in motion.poses)
+    assert motion.target == pytest.approx((-0.1, HALF_DIAGONAL, TURN))
+
+
+def test_straight_try_goes_to_the_nearest_point_of_the_next_region() -> None:
+    motion = _tries(IN_AIR, there=RIGHT).motion(0)
+    assert motion is not None and motion.kind == "straight"
+    assert motion.target == pytest.approx((0.3, 0.6, 0.0))
+    assert np.allclose(motion.poses[:, 1:], [0.6, 0.0]) and np.all(np.diff(motion.poses[:, 0]) > 0)
+
+
+def test_random_tries_pass_through_the_current_region_into_the_next() -> None:
+    tries = _tries(IN_AIR, there=RIGHT)
+    for attempt in range(4, 7):
+        motion = tries.motion(attempt)
+        assert motion is not None and motion.kind in ("inside", "edge", "vertex")
+        assert HERE.polygon.covers(Point(motion.via[:2]))
+        assert RIGHT.polygon.covers(Point(motion.target[:2]))
+        assert motion.poses[-1] == pytest.approx(motion.target)
