@@ -5,7 +5,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
-.PHONY: install upgrade plan test lint scenarios regression-update roadmap-bench cto-bench bench clean
+.PHONY: install upgrade plan test test-fast lint scenarios regression-update roadmap-bench cto-bench bench clean
 
 install: $(STAMP)
 
@@ -30,6 +30,11 @@ plan: install
 
 test: install
 	$(BIN)/pytest -q
+
+# The tests not marked slow (@pytest.mark.slow: planning, MILP proofs, subprocesses,
+# pictures, the regression): for a quick check while editing; CI runs `make test`.
+test-fast: install
+	$(BIN)/pytest -q -m "not slow"
 
 lint: install
 	$(BIN)/ruff check vimiqp tests benchmarks

@@ -12,6 +12,7 @@ from tests.architecture import import_graph, violations
 ROOT = Path(__file__).resolve().parents[1]
 
 
+@pytest.mark.slow
 def test_vimiqp_keeps_every_import_rule() -> None:
     assert violations(import_graph(ROOT, "vimiqp")) == []
 

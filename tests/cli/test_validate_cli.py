@@ -68,6 +68,7 @@ def _real(*args: str) -> subprocess.CompletedProcess[str]:
                           text=True, timeout=120, check=False)
 
 
+@pytest.mark.slow
 def test_real_command_on_the_shipped_scenarios():
     paths = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "scenarios").glob("*.yaml"))
     done = _real(*paths)
@@ -75,6 +76,7 @@ def test_real_command_on_the_shipped_scenarios():
     assert "ok  scenarios/peg.yaml  (peg-in-wall, sagittal, 4 vertices)" in done.stdout
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("stem", "key"), [("typo-fricton", "fricton"),
                                            ("start-penetrates", "start")])
 def test_real_command_on_a_bad_file(stem, key):

@@ -103,6 +103,7 @@ def test_block_heavier_than_the_fingers_can_lift_is_infeasible() -> None:
     print(f"heavy block: infeasible in {r.build_time + r.solve_time:.3f} s")
 
 
+@pytest.mark.slow
 def test_pivot_leans_on_the_corner_and_pushes_above_it(pivot) -> None:  # type: ignore[no-untyped-def]
     P, r = pivot
     assert r.status == "feasible" and r.solution is not None
@@ -123,6 +124,7 @@ def test_pivot_leans_on_the_corner_and_pushes_above_it(pivot) -> None:  # type: 
     _assert_balanced(P, sol)
 
 
+@pytest.mark.slow
 def test_polished_solution_has_exact_torques(pivot) -> None:  # type: ignore[no-untyped-def]
     _, r = pivot
     assert r.polished
@@ -131,6 +133,7 @@ def test_polished_solution_has_exact_torques(pivot) -> None:  # type: ignore[no-
     assert r.force_residual is not None and r.force_residual < 1e-6
 
 
+@pytest.mark.slow
 def test_envelope_torque_error_shrinks_with_more_pieces() -> None:
     """Without the polish the decoded torque error is bounded by the McCormick gap
     (piece width) x g_max / 4 per finger, and 24 pieces beat 2."""
@@ -146,6 +149,7 @@ def test_envelope_torque_error_shrinks_with_more_pieces() -> None:
     assert residual[24] < residual[2]
 
 
+@pytest.mark.slow
 def test_a_finger_cannot_pull_the_block_out_of_a_slot() -> None:
     """Traversal plane: only the top facet is reachable, so out of the slot (+y) would
     need a pull; the same motion reversed, into the slot, is a push on the top facet."""
@@ -161,6 +165,7 @@ def test_a_finger_cannot_pull_the_block_out_of_a_slot() -> None:
     _assert_balanced(P, sol)
 
 
+@pytest.mark.slow
 def test_sagittal_slot_lift_is_infeasible_but_resting_is_not() -> None:
     scenario = _scenario(SLOT)
     out = _lift(6, y0=0.1, dy=0.01)
@@ -188,6 +193,7 @@ def _cost_of(P: CtoProblem, sol: ContactSolution) -> float:  # noqa: N803
     return J
 
 
+@pytest.mark.slow
 def test_final_cost_solve_is_optimal_and_no_worse_than_feasibility() -> None:
     """A 20-step lift: proven within the 1e-3 gap (the best is both fingers under the
     square, sharing its weight; measured 5 s). The 20-step carry of the peg is not
@@ -203,6 +209,7 @@ def test_final_cost_solve_is_optimal_and_no_worse_than_feasibility() -> None:
     _assert_balanced(P, best.solution)
 
 
+@pytest.mark.slow
 def test_final_cost_of_a_20_step_pivot_is_proven() -> None:
     """The pivot against the floor: floor forces, friction and regrasps all trade against
     the fingers' forces. Proven within the 1e-3 gap (measured 29 s; limit 120 s so that a
@@ -216,6 +223,7 @@ def test_final_cost_of_a_20_step_pivot_is_proven() -> None:
     _assert_balanced(P, best.solution)
 
 
+@pytest.mark.slow
 def test_incremental_window_keeps_sticking_fingers_in_place() -> None:
     poses = _lift(20, dy=0.01)
     scenario = _scenario()

@@ -7,6 +7,7 @@ same balances as every other solve), when none works the MILP must still decide.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from tests.contact.test_contact import _assert_balanced, _solve
 from tests.scenes import lift as _lift
@@ -40,6 +41,7 @@ def test_a_held_facet_is_kept_or_released_but_never_swapped() -> None:
     assert len(grasps) == 2 * 5
 
 
+@pytest.mark.slow
 def test_long_carry_is_held_by_one_grasp_with_exact_physics() -> None:
     """12 steps (at least grasp_min_steps): a constant grasp solves it, polished to
     exact torques, each finger on one facet (or none) throughout."""
@@ -53,6 +55,7 @@ def test_long_carry_is_held_by_one_grasp_with_exact_physics() -> None:
     _assert_balanced(P, r.solution)
 
 
+@pytest.mark.slow
 def test_when_no_grasp_works_the_milp_still_proves_infeasibility() -> None:
     # 2.5 kg weighs 24.5 N > 2 fingers x 10 N: every grasp fails, and so must the MILP.
     P, r = _solve(_scenario(mass=2.5), _lift(12))
@@ -60,6 +63,7 @@ def test_when_no_grasp_works_the_milp_still_proves_infeasibility() -> None:
     assert r.status == "infeasible" and r.solution is None
 
 
+@pytest.mark.slow
 def test_grasps_can_be_switched_off() -> None:
     P, r = _solve(_scenario(), _lift(12, dy=0.01), grasp_candidates=0)
     assert r.status == "feasible" and r.solution is not None and r.grasp is None

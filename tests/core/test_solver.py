@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pyomo.environ as pyo
+import pytest
 
 from tests.scenes import square_scenario as _scenario
 from vimiqp.contact import build_model, build_problem
@@ -27,6 +28,7 @@ def _pin_facets(model, facets: tuple[int, int]) -> None:  # noqa: ANN001 - a pyo
         v.setub(value)
 
 
+@pytest.mark.slow
 def test_time_limit_is_per_solve_not_per_session() -> None:
     """HiGHS's run clock adds up over a session's runs; a later solve must still get its
     own time (it used to stop at once after a long first solve)."""
@@ -43,6 +45,7 @@ def test_time_limit_is_per_solve_not_per_session() -> None:
     assert second.status == "optimal"
 
 
+@pytest.mark.slow
 def test_warm_start_gives_a_short_solve_its_incumbent() -> None:
     """The outer approximation restores its best solution after other solves and offers
     it to the next master: HiGHS must start from it (cold, it finds none in 0.3 s)."""

@@ -103,6 +103,7 @@ point_sets = st.lists(st.tuples(coords, coords), min_size=3, max_size=8).filter(
     lambda pts: Polygon(pts).convex_hull.area > 1e-3)
 
 
+@pytest.mark.slow
 @settings(max_examples=15, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.filter_too_much])
 @given(points=point_sets, theta=st.floats(-math.pi / 2, math.pi / 2),

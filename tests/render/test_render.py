@@ -122,6 +122,7 @@ def test_key_frames_are_capped_and_keep_first_and_last() -> None:
     assert key_frames(unsolved_plan()) == ()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("build", [synthetic_plans.block_resting_on_floor,
                                    synthetic_plans.block_carried,
                                    synthetic_plans.block_pushed_traversal])
@@ -168,6 +169,7 @@ def test_frame_times_span_the_plan_and_respect_the_cap() -> None:
     assert len(frame_times(plan, fps=15, max_frames=40)) == 40
 
 
+@pytest.mark.slow
 def test_storyboard_png_is_an_image_of_the_expected_size(tmp_path: Path) -> None:
     for plan in (pivot_plan(40), t_push_plan(), unsolved_plan()):
         out = draw_storyboard(plan, tmp_path / f"{plan.scenario}-{plan.status}.png", dpi=50)
@@ -180,6 +182,7 @@ def test_storyboard_png_is_an_image_of_the_expected_size(tmp_path: Path) -> None
         "block-pivot-no_path.png", "block-pivot-solved.png", "t-push-solved.png"]
 
 
+@pytest.mark.slow
 def test_animation_gif_has_frames_and_stays_small(tmp_path: Path) -> None:
     out = draw_animation(pivot_plan(60), tmp_path / "plan.gif", fps=15, max_frames=45)
     assert out.read_bytes()[:6] == b"GIF89a"
@@ -189,6 +192,7 @@ def test_animation_gif_has_frames_and_stays_small(tmp_path: Path) -> None:
     assert [p.name for p in tmp_path.iterdir()] == ["plan.gif"]  # no temporary left
 
 
+@pytest.mark.slow
 def test_interrupted_animation_keeps_the_old_gif(tmp_path: Path,
                                                  monkeypatch: pytest.MonkeyPatch) -> None:
     """An interrupt while frames are drawn leaves the previous plan.gif and no half file."""
@@ -218,6 +222,7 @@ def test_unsolved_plan_animates_as_one_frame(tmp_path: Path) -> None:
         assert getattr(image, "n_frames", 1) == 1
 
 
+@pytest.mark.slow
 def test_cli_render_writes_both_files(tmp_path: Path) -> None:
     plan_file = write_plan(t_push_plan(6), tmp_path / "t-push" / "plan.json")
     result = CliRunner().invoke(cli, ["render", str(plan_file), "--out", str(tmp_path / "out")])

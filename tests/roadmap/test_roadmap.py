@@ -210,6 +210,7 @@ goal: [1.5, 0.1, 0]
 """
 
 
+@pytest.mark.slow
 def test_cli_reports_the_best_path_and_draws_it(tmp_path):
     from click.testing import CliRunner
 
@@ -231,6 +232,7 @@ def test_cli_reports_the_best_path_and_draws_it(tmp_path):
     assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.slow
 def test_cli_exits_1_when_the_goal_is_unreachable(tmp_path):
     from click.testing import CliRunner
 

@@ -12,6 +12,7 @@ import json
 import os
 from pathlib import Path
 
+import pytest
 from click.testing import CliRunner
 
 from tests.scenes import square_in_box
@@ -40,6 +41,7 @@ def crash_on_request(job: BatchJob, events: object) -> BatchRow:
     return plan_job(job, events)
 
 
+@pytest.mark.slow
 def test_broken_file_does_not_stop_the_batch(tmp_path: Path) -> None:
     """A square resting on the floor is solved and verified beside a file with a typo
     and a second file of the same name (it would overwrite OUT/rest/); the summary names
@@ -66,6 +68,7 @@ def test_broken_file_does_not_stop_the_batch(tmp_path: Path) -> None:
     assert not [p for p in out.rglob(".*")], "temporary files left behind"
 
 
+@pytest.mark.slow
 def test_crashed_worker_is_an_error_row_and_others_finish(tmp_path: Path) -> None:
     """A worker that dies takes its own scenario down, retried once alone; the pool's
     other jobs are re-run and solved."""

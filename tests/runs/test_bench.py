@@ -159,6 +159,7 @@ def test_complexity_along_the_path_is_fitted_on_its_own_axis() -> None:
     assert not c["fits"]["cto_calls"]["linear"]
 
 
+@pytest.mark.slow
 def test_complexity_plot_is_a_png_with_four_panels_wide(tmp_path: Path) -> None:
     records = [dataclasses.replace(_run("solved", d, variant="complexity", cto_calls=3),
                                    distance=d) for d in (0.3, 0.6, 0.9)]

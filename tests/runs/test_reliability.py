@@ -68,6 +68,7 @@ def _files(folder: Path) -> list[str]:
     return sorted(str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file())
 
 
+@pytest.mark.slow
 def test_ctrl_c_during_plan_exits_130_and_writes_nothing(tmp_path: Path) -> None:
     done = _interrupt(["plan", str(HARD), "--out", str(tmp_path)], after_s=4.0)
     assert done.returncode == 130, done.stderr
@@ -76,6 +77,7 @@ def test_ctrl_c_during_plan_exits_130_and_writes_nothing(tmp_path: Path) -> None
     assert _files(tmp_path) == []  # no plan.json, no picture, no temporary file
 
 
+@pytest.mark.slow
 def test_ctrl_c_during_batch_stops_workers_and_writes_no_summary(tmp_path: Path) -> None:
     scenarios = [str(HARD), str(ROOT / "scenarios" / "t-unpeg.yaml")]  # t-unpeg: ~11 s
     done = _interrupt(["batch", *scenarios, "--jobs", "2", "--out", str(tmp_path)],
@@ -86,6 +88,7 @@ def test_ctrl_c_during_batch_stops_workers_and_writes_no_summary(tmp_path: Path)
     assert _files(tmp_path) == []  # the workers are gone (checked above) and left nothing
 
 
+@pytest.mark.slow
 def test_time_limit_is_honoured(tmp_path: Path) -> None:
     """The sagittal unpeg needs much more than 3 s: the plan is a timeout saying what it explored,
     back within 6 s (the slack is the last contact solve and model building)."""
@@ -100,6 +103,7 @@ def test_time_limit_is_honoured(tmp_path: Path) -> None:
     assert elapsed < 6.0, f"took {elapsed:.1f} s for a 3 s limit"
 
 
+@pytest.mark.slow
 def test_missing_solver_is_one_line_naming_it(tmp_path: Path) -> None:
     result = CliRunner().invoke(cli, ["plan", str(ROOT / "scenarios" / "peg.yaml"),
                                       "--solver", "nosuchsolver", "--no-render", "-q",
@@ -134,6 +138,7 @@ def test_no_path_names_the_slices_in_file_and_summary(tmp_path: Path) -> None:
     assert "no_path" in result.stdout and "slice" in result.stderr
 
 
+@pytest.mark.slow
 def test_infeasible_counts_rejections_per_reason(tmp_path: Path) -> None:
     """A 50 kg block against floor friction (49 N) and two 10 N fingers: every motion is
     rejected by the contact optimisation, and both the file and the summary say so."""
@@ -183,6 +188,7 @@ def _worlds(draw: st.DrawFn) -> Scenario:
     return base
 
 
+@pytest.mark.slow
 @settings(max_examples=6, deadline=None, derandomize=True, database=None,
           suppress_health_check=[HealthCheck.too_slow])
 @given(_worlds())

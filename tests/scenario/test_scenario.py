@@ -275,6 +275,7 @@ def test_unreadable_file(tmp_path):
         load_scenario(tmp_path / "nope.yaml")
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(position=st.integers(0, len(TINY) - 1), junk=st.sampled_from(
     ["", "x", "-", ":", "[", "]", "0", ".", "\n", " ", "#", "9e9", "!!", "&a", "*a", "{"]),

@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from tests.paths import SCENARIOS
 from vimiqp.geometry.collision import free_space
@@ -42,6 +43,7 @@ def _unpeg_legs(stand: tuple[float, float, float] = (-0.19, 0.3, 0.0),
     return legs
 
 
+@pytest.mark.slow
 def test_paper_unpeg_strategy_is_feasible_and_verifies() -> None:
     scenario = load_scenario(SCENARIOS / "unpeg.yaml")
     options = scenario.planner.with_overrides(time_limit=120.0)
@@ -55,6 +57,7 @@ def test_paper_unpeg_strategy_is_feasible_and_verifies() -> None:
     assert at_rim
 
 
+@pytest.mark.slow
 def test_bar_cannot_be_laid_flat_onto_a_finger() -> None:
     """The same turns about the bar's own corner on the right floor end with the bar flat
     on the floor: the finger that holds it back from below would be crushed, and with
@@ -92,6 +95,7 @@ def _write_motion(path: Path, legs: list[np.ndarray]) -> Path:
     return path
 
 
+@pytest.mark.slow
 def test_cli_contacts_writes_a_verified_plan(tmp_path: Path) -> None:
     from click.testing import CliRunner
 

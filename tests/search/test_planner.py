@@ -30,6 +30,7 @@ def slide_plan():
     return scenario, plan(scenario, scenario.planner, np.random.default_rng(0))
 
 
+@pytest.mark.slow
 def test_slide_is_solved_and_passes_independent_verification(slide_plan) -> None:
     scenario, result = slide_plan
     assert result.status == "solved", result.message
@@ -39,6 +40,7 @@ def test_slide_is_solved_and_passes_independent_verification(slide_plan) -> None
     assert verification.passed, [c for c in verification.checks if not c.passed]
 
 
+@pytest.mark.slow
 def test_slide_is_pushed_from_the_left(slide_plan) -> None:
     """Moving right against floor friction needs a finger force pointing right."""
     _, result = slide_plan
@@ -46,6 +48,7 @@ def test_slide_is_pushed_from_the_left(slide_plan) -> None:
     assert max(pushes) > 0.0
 
 
+@pytest.mark.slow
 def test_same_seed_same_plan(slide_plan) -> None:
     scenario, first = slide_plan
     again = plan(scenario, scenario.planner, np.random.default_rng(0))
@@ -63,6 +66,7 @@ def test_gap_too_narrow_at_every_angle_is_no_path() -> None:
     assert "slice" in result.message and not result.steps
 
 
+@pytest.mark.slow
 def test_too_heavy_for_the_fingers_is_infeasible() -> None:
     """Two fingers of 10 N cannot push a 50 kg block against floor friction (49 N)."""
     heavy = dataclasses.replace(_slide(mass=50.0, time_limit=60.0, max_samples=2),
@@ -73,6 +77,7 @@ def test_too_heavy_for_the_fingers_is_infeasible() -> None:
     assert search is not None and "contact optimisation infeasible" in search.rejections
 
 
+@pytest.mark.slow
 def test_cli_plan_writes_a_plan_and_exit_status(tmp_path, slide_plan) -> None:
     scenario_file = tmp_path / "slide.yaml"
     scenario_file.write_text(
