@@ -10,8 +10,8 @@ from typing import Any
 
 import pyomo.environ as pyo
 import pytest
-from square_scenes import lift, square_scenario
 
+from tests.scenes import lift, square_scenario
 from vimiqp.contact import build_model, build_problem
 from vimiqp.contact.convex import solve_qp
 from vimiqp.contact.edits import (

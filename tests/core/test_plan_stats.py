@@ -9,8 +9,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-import synthetic_plans as sp
-
+from tests import synthetic_plans as sp
 from vimiqp.planfile import (
     CheckStats,
     FinalCto,
