@@ -10,19 +10,18 @@ a tenfold slowdown, at commit 2c6c522's contact level)."""
 from __future__ import annotations
 
 import time
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 
+from tests.paths import SCENARIOS
 from vimiqp.planfile import Plan
 from vimiqp.scenario.reader import load_scenario
 from vimiqp.search import plan
 from vimiqp.solver import SolverSession
 
 pytestmark = pytest.mark.slow
-SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 SLOWDOWN = 4.0  # extra seconds slept per second a solve took (a machine 5x slower)
 
 
