@@ -6,11 +6,13 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from architecture import import_graph, violations
+
+from tests.architecture import import_graph, violations
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
+@pytest.mark.slow
 def test_vimiqp_keeps_every_import_rule() -> None:
     assert violations(import_graph(ROOT, "vimiqp")) == []
 

@@ -8,19 +8,17 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
+from tests.scenes import BOX, SQUARE
 from vimiqp.cli.main import cli
 from vimiqp.scenario import Environment, Fingers, ObjectShape, Pose, Scenario
 from vimiqp.search.forward import plan
 from vimiqp.verify import verify_plan
 
-SQUARE = ((-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1))
-BOX = ((-1.0, 0.0), (1.0, 0.0), (1.0, 1.0), (-1.0, 1.0))
-
 
 def _slide(mass: float = 0.1, time_limit: float = 60.0, max_samples: int = 20) -> Scenario:
     """A 0.2 m square pushed 0.15 m to the right along the floor of a box."""
     base = Scenario(name="slide", plane="sagittal", object=ObjectShape(SQUARE, mass),
-                    environment=Environment(BOX), start=Pose(0.0, 0.1, 0.0),
+                    environment=BOX, start=Pose(0.0, 0.1, 0.0),
                     goal=Pose(0.15, 0.1, 0.0))
     opts = base.planner.with_overrides(time_limit=time_limit, max_samples=max_samples)
     return dataclasses.replace(base, planner=opts)
@@ -32,6 +30,7 @@ def slide_plan():
     return scenario, plan(scenario, scenario.planner, np.random.default_rng(0))
 
 
+@pytest.mark.slow
 def test_slide_is_solved_and_passes_independent_verification(slide_plan) -> None:
     scenario, result = slide_plan
     assert result.status == "solved", result.message
@@ -41,6 +40,7 @@ def test_slide_is_solved_and_passes_independent_verification(slide_plan) -> None
     assert verification.passed, [c for c in verification.checks if not c.passed]
 
 
+@pytest.mark.slow
 def test_slide_is_pushed_from_the_left(slide_plan) -> None:
     """Moving right against floor friction needs a finger force pointing right."""
     _, result = slide_plan
@@ -48,6 +48,7 @@ def test_slide_is_pushed_from_the_left(slide_plan) -> None:
     assert max(pushes) > 0.0
 
 
+@pytest.mark.slow
 def test_same_seed_same_plan(slide_plan) -> None:
     scenario, first = slide_plan
     again = plan(scenario, scenario.planner, np.random.default_rng(0))
@@ -65,6 +66,7 @@ def test_gap_too_narrow_at_every_angle_is_no_path() -> None:
     assert "slice" in result.message and not result.steps
 
 
+@pytest.mark.slow
 def test_too_heavy_for_the_fingers_is_infeasible() -> None:
     """Two fingers of 10 N cannot push a 50 kg block against floor friction (49 N)."""
     heavy = dataclasses.replace(_slide(mass=50.0, time_limit=60.0, max_samples=2),
@@ -75,6 +77,7 @@ def test_too_heavy_for_the_fingers_is_infeasible() -> None:
     assert search is not None and "contact optimisation infeasible" in search.rejections
 
 
+@pytest.mark.slow
 def test_cli_plan_writes_a_plan_and_exit_status(tmp_path, slide_plan) -> None:
     scenario_file = tmp_path / "slide.yaml"
     scenario_file.write_text(

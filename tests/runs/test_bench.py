@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from tests.paths import SCENARIOS
 from vimiqp.geometry.collision import free_space, pose_is_free
 from vimiqp.options import PlannerOptions
 from vimiqp.render.complexity import draw_complexity
@@ -32,7 +33,7 @@ from vimiqp.runs.bench import (
 from vimiqp.runs.report import ablation_markdown, summary_markdown
 from vimiqp.scenario.reader import load_scenario
 
-CORRIDOR = Path(__file__).parent.parent / "scenarios" / "corridor.yaml"
+CORRIDOR = SCENARIOS / "corridor.yaml"
 
 
 def _run(status: str, time_s: float, seed: int = 0, variant: str = "default",
@@ -158,6 +159,7 @@ def test_complexity_along_the_path_is_fitted_on_its_own_axis() -> None:
     assert not c["fits"]["cto_calls"]["linear"]
 
 
+@pytest.mark.slow
 def test_complexity_plot_is_a_png_with_four_panels_wide(tmp_path: Path) -> None:
     records = [dataclasses.replace(_run("solved", d, variant="complexity", cto_calls=3),
                                    distance=d) for d in (0.3, 0.6, 0.9)]

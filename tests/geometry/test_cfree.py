@@ -10,6 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Point, Polygon
 
+from tests.scenes import SQUARE
 from vimiqp.geometry.cfree import cfree_slice, slice_angles
 from vimiqp.geometry.collision import free_space, object_polygon
 from vimiqp.geometry.polygons import rotation
@@ -57,9 +58,8 @@ def test_block_resting_on_the_floor_is_free_and_sinking_is_not():
 
 
 def test_obstacle_makes_a_hole_of_the_minkowski_size():
-    square = ((-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1))
     obstacle = ((0.9, 0.9), (1.1, 0.9), (1.1, 1.1), (0.9, 1.1))
-    free = cfree_slice(box_scenario(square, 2.0, 2.0, [obstacle]), 0.0)
+    free = cfree_slice(box_scenario(SQUARE, 2.0, 2.0, [obstacle]), 0.0)
     # shrunk box 1.8 x 1.8 minus the obstacle grown by the square: 0.4 x 0.4
     assert free.area == pytest.approx(1.8 * 1.8 - 0.4 * 0.4, abs=1e-9)
     assert len(free.interiors) == 1
@@ -103,6 +103,7 @@ point_sets = st.lists(st.tuples(coords, coords), min_size=3, max_size=8).filter(
     lambda pts: Polygon(pts).convex_hull.area > 1e-3)
 
 
+@pytest.mark.slow
 @settings(max_examples=15, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.filter_too_much])
 @given(points=point_sets, theta=st.floats(-math.pi / 2, math.pi / 2),
