@@ -11,6 +11,14 @@ import math
 from dataclasses import dataclass, fields, replace
 from typing import Any
 
+# Upper bounds of the scenario's planner block (docs/scenario-format.md, "Limits"): far
+# beyond any useful value, low enough that no value can exhaust memory or overflow.
+MAX_SLICES = 360
+MAX_SAMPLES = 1000
+MAX_MCCORMICK_SEGMENTS = 100
+MAX_SEED = 2**32 - 1
+MAX_DT = 10.0  # seconds
+MAX_TIME_LIMIT = 1e6  # seconds (11.6 days)
 
 @dataclass(frozen=True)
 class PlannerOptions:
@@ -60,17 +68,21 @@ class PlannerOptions:
     cto_time_limit: float = 20.0  # seconds for one contact optimisation call
 
     def __post_init__(self) -> None:
-        _check(self.slices >= 1, "slices", "at least 1", self.slices)
+        _check_whole(self.slices, "slices", 1, MAX_SLICES)
         lo, hi = self.slice_range
-        _check(lo <= hi, "slice_range", "lo <= hi", self.slice_range)
+        _check(math.isfinite(lo) and math.isfinite(hi) and lo <= hi, "slice_range",
+               "finite lo <= hi", self.slice_range)
         _check(self.slices == 1 or hi > lo, "slice_range", "a non-empty range", self.slice_range)
         for name in ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rotation",
                      "contact_tolerance", "slip_speed"):
             value = getattr(self, name)
             _check(math.isfinite(value) and value > 0, name, "a positive number", value)
-        _check(self.max_samples >= 1, "max_samples", "at least 1", self.max_samples)
-        _check(self.mccormick_segments >= 1, "mccormick_segments", "at least 1",
-               self.mccormick_segments)
+        _check_whole(self.max_samples, "max_samples", 1, MAX_SAMPLES)
+        _check_whole(self.mccormick_segments, "mccormick_segments", 1, MAX_MCCORMICK_SEGMENTS)
+        _check_whole(self.seed, "seed", 0, MAX_SEED)
+        _check(self.dt <= MAX_DT, "dt", f"at most {MAX_DT:g} s", self.dt)
+        _check(self.time_limit <= MAX_TIME_LIMIT, "time_limit", f"at most {MAX_TIME_LIMIT:g} s",
+               self.time_limit)
         _check(self.window >= 0, "window", "0 or more", self.window)
         _check(self.grasp_candidates >= 0, "grasp_candidates", "0 or more",
                self.grasp_candidates)
@@ -96,6 +108,11 @@ class PlannerOptions:
             return (lo,)
         step = (hi - lo) / (self.slices - 1)
         return tuple(lo + k * step for k in range(self.slices))
+
+
+def _check_whole(value: object, name: str, lo: int, hi: int) -> None:
+    ok = isinstance(value, int) and not isinstance(value, bool) and lo <= value <= hi
+    _check(ok, name, f"a whole number from {lo} to {hi}", value)
 
 
 def _check(ok: bool, name: str, expected: str, got: object) -> None:

@@ -16,13 +16,20 @@ from collections.abc import Sequence
 from typing import Any, NoReturn
 
 import shapely
-import yaml
 from shapely.geometry import Polygon
 
 from vimiqp.errors import GeometryError, ScenarioError
 from vimiqp.geometry.collision import free_space, object_polygon, penetration_depth
 from vimiqp.geometry.polygons import counter_clockwise
-from vimiqp.options import PlannerOptions
+from vimiqp.options import (
+    MAX_DT,
+    MAX_MCCORMICK_SEGMENTS,
+    MAX_SAMPLES,
+    MAX_SEED,
+    MAX_SLICES,
+    MAX_TIME_LIMIT,
+    PlannerOptions,
+)
 from vimiqp.scenario.model import (
     FORMAT,
     Environment,
@@ -33,6 +40,8 @@ from vimiqp.scenario.model import (
     Pose,
     Scenario,
 )
+from vimiqp.scenario.yaml_lines import load_mapping
+from vimiqp.scenario.yaml_lines import show as _show
 
 __all__ = ["parse_scenario"]
 
@@ -40,6 +49,17 @@ NAME_PATTERN = re.compile(r"[a-z0-9-]+")
 PLANES = ("sagittal", "traversal")
 FRICTION_MAX = 2.0  # finger, environment and ground coefficients are accepted in [0, 2]
 MAX_FINGERS = 4
+# Limits beyond which no scenario is meaningful (docs/scenario-format.md, "Limits"): they
+# keep every later computation finite, small and fast, whatever the file says.
+MAX_NAME_LENGTH = 64  # characters: the name is a folder name
+MAX_COORDINATE = 1000.0  # metres: every vertex and pose position lies within +-1000 m
+MAX_ANGLE = 3600.0  # degrees: every pose angle and slice_range end, ten turns either way
+MASS_RANGE = (1e-3, 1e3)  # kilograms
+MAX_FINGER_FORCE = 1e4  # newtons
+MAX_OBJECT_VERTICES = 64
+MAX_POLYGON_VERTICES = 1000  # boundary and each obstacle
+MAX_OBSTACLES = 100
+MAX_FLOAT = 1.7976931348623157e308
 _MISSING = object()
 
 TOP_KEYS = ("format", "name", "description", "plane", "object", "environment", "start",
@@ -85,27 +105,31 @@ def _name(top: _Block) -> str:
     name = top.text("name")
     if not NAME_PATTERN.fullmatch(name):
         top.fail("name", "expected lower-case letters, digits and '-' only ([a-z0-9-]+)", name)
+    if len(name) > MAX_NAME_LENGTH:
+        top.fail("name", f"expected at most {MAX_NAME_LENGTH} characters (got {len(name)})")
     return name
 
 
 def _object(block: _Block) -> ObjectShape:
     block.check_keys(OBJECT_KEYS, ("vertices",))
-    return ObjectShape(vertices=block.polygon("vertices", "object outline"),
-                       mass=block.number("mass", 0.1, positive=True))
+    return ObjectShape(vertices=block.polygon("vertices", "object outline", MAX_OBJECT_VERTICES),
+                       mass=block.number("mass", 0.1, positive=True, lo=MASS_RANGE[0],
+                                         hi=MASS_RANGE[1]))
 
 
 def _environment(block: _Block) -> Environment:
     block.check_keys(ENVIRONMENT_KEYS, ("boundary",))
-    boundary = block.polygon("boundary", "boundary")
+    boundary = block.polygon("boundary", "boundary", MAX_POLYGON_VERTICES)
     obstacles = []
     items = block.get("obstacles", [])
     if items is None:
         items = []
-    if not isinstance(items, list):
-        block.fail("obstacles", "expected a list of polygons", items)
+    if not isinstance(items, list) or len(items) > MAX_OBSTACLES:
+        block.fail("obstacles", f"expected a list of at most {MAX_OBSTACLES} polygons", items)
     inside = Polygon(boundary)
     for k in range(len(items)):
-        obstacle = block.polygon(f"obstacles[{k}]", "obstacle", value=items[k],
+        obstacle = block.polygon(f"obstacles[{k}]", "obstacle", MAX_POLYGON_VERTICES,
+                                 value=items[k],
                                  line=_item_line(items, k, block.line("obstacles")))
         if not inside.covers(Polygon(obstacle)):
             block.fail(f"obstacles[{k}]", "the obstacle is not inside the boundary", items[k],
@@ -129,25 +153,28 @@ def _friction(block: _Block) -> Friction:
 def _fingers(block: _Block) -> Fingers:
     block.check_keys(FINGER_KEYS, ())
     return Fingers(count=block.integer("count", 2, lo=1, hi=MAX_FINGERS),
-                   max_force=block.number("max_force", 10.0, positive=True))
+                   max_force=block.number("max_force", 10.0, positive=True,
+                                          hi=MAX_FINGER_FORCE))
 
 
 def _planner(block: _Block, defaults: PlannerOptions) -> PlannerOptions:
     block.check_keys(PLANNER_KEYS, ())
-    slices = block.integer("slices", defaults.slices, lo=1)
+    slices = block.integer("slices", defaults.slices, lo=1, hi=MAX_SLICES)
     lo, hi = block.numbers("slice_range", "[lo, hi] in degrees", 2,
-                           tuple(map(math.degrees, defaults.slice_range)))
+                           tuple(map(math.degrees, defaults.slice_range)), limit=MAX_ANGLE)
     if lo > hi or (lo == hi and slices > 1):
         block.fail("slice_range", f"expected [lo, hi] with lo < hi for {slices} slices "
                    "(lo == hi only with slices: 1)", block.get("slice_range"))
     values = dict(
         slices=slices,
         slice_range=(math.radians(lo), math.radians(hi)),
-        dt=block.number("dt", defaults.dt, positive=True),
-        max_samples=block.integer("max_samples", defaults.max_samples, lo=1),
-        mccormick_segments=block.integer("mccormick_segments", defaults.mccormick_segments, lo=1),
-        seed=block.integer("seed", defaults.seed, lo=0),
-        time_limit=block.number("time_limit", defaults.time_limit, positive=True),
+        dt=block.number("dt", defaults.dt, positive=True, hi=MAX_DT),
+        max_samples=block.integer("max_samples", defaults.max_samples, lo=1, hi=MAX_SAMPLES),
+        mccormick_segments=block.integer("mccormick_segments", defaults.mccormick_segments,
+                                         lo=1, hi=MAX_MCCORMICK_SEGMENTS),
+        seed=block.integer("seed", defaults.seed, lo=0, hi=MAX_SEED),
+        time_limit=block.number("time_limit", defaults.time_limit, positive=True,
+                                hi=MAX_TIME_LIMIT),
     )
     try:
         return defaults.with_overrides(**values)
@@ -237,40 +264,48 @@ class _Block:
         value = self.data.get(name, default)
         if not _is_number(value):
             self.fail(name, "expected a finite number", value)
+        bounds = "" if hi is None else f"{'(0' if lo is None else f'[{lo:g}'}, {hi:g}]"
         if positive and not value > 0:
-            self.fail(name, "expected a positive number", value)
+            self.fail(name, f"expected a positive number{' in ' if bounds else ''}{bounds}",
+                      value)
         if (lo is not None and value < lo) or (hi is not None and value > hi):
-            self.fail(name, f"expected a number in [{lo:g}, {hi:g}]", value)
+            self.fail(name, f"expected a number in {bounds}", value)
         return float(value)
 
-    def integer(self, name: str, default: int, *, lo: int, hi: int | None = None) -> int:
+    def integer(self, name: str, default: int, *, lo: int, hi: int) -> int:
         value = self.data.get(name, default)
         if not isinstance(value, int) or isinstance(value, bool):
             self.fail(name, "expected a whole number", value)
-        if value < lo or (hi is not None and value > hi):
-            bound = f"from {lo} to {hi}" if hi is not None else f"at least {lo}"
-            self.fail(name, f"expected a whole number {bound}", value)
+        if not lo <= value <= hi:
+            self.fail(name, f"expected a whole number at least {lo}, at most {hi}", value)
         return value
 
     def numbers(self, name: str, expected: str, count: int, default: Any = _MISSING,
-                value: Any = _MISSING, line: Any = _MISSING) -> tuple[float, ...]:
+                value: Any = _MISSING, line: Any = _MISSING,
+                limit: float | tuple[float, ...] = MAX_COORDINATE) -> tuple[float, ...]:
+        """``count`` finite numbers, the k-th within +-``limit`` (or +-``limit[k]``)."""
         value = self.data.get(name, default) if value is _MISSING else value
         if not isinstance(value, list | tuple) or len(value) != count:
             self.fail(name, f"expected {expected}", value, line)
         if not all(_is_number(v) for v in value):
             self.fail(name, f"expected {expected} of finite numbers", value, line)
+        limits = limit if isinstance(limit, tuple) else (limit,) * count
+        if any(abs(v) > bound for v, bound in zip(value, limits, strict=True)):
+            within = ", ".join(f"+-{bound:g}" for bound in limits)
+            self.fail(name, f"expected {expected} within [{within}]", value, line)
         return tuple(float(v) for v in value)
 
     def pose(self, name: str) -> Pose:
-        x, y, theta = self.numbers(name, "[x, y, theta] (metres, metres, degrees)", 3)
+        x, y, theta = self.numbers(name, "[x, y, theta] (metres, metres, degrees)", 3,
+                                   limit=(MAX_COORDINATE, MAX_COORDINATE, MAX_ANGLE))
         return Pose(x, y, math.radians(theta))
 
-    def polygon(self, name: str, what: str, value: Any = _MISSING,
+    def polygon(self, name: str, what: str, most: int, value: Any = _MISSING,
                 line: Any = _MISSING) -> tuple[Point, ...]:
         value = self.data.get(name) if value is _MISSING else value
         line = self.line(name) if line is _MISSING else line
-        if not isinstance(value, list) or len(value) < 3:
-            self.fail(name, f"expected the {what} as a list of at least 3 [x, y] points",
+        if not isinstance(value, list) or not 3 <= len(value) <= most:
+            self.fail(name, f"expected the {what} as a list of 3 to {most} [x, y] points",
                       value, line)
         points = [self.numbers(f"{name}[{k}]", "a point [x, y]", 2, value=v,
                                line=_item_line(value, k, line))
@@ -298,7 +333,10 @@ def _polygon_problem(points: list[tuple[float, ...]], what: str) -> str | None:
 
 
 def _is_number(value: Any) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+    """A finite float, or an int a float can hold (``math.isfinite`` overflows on 10**400)."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return False
+    return abs(value) <= MAX_FLOAT if isinstance(value, int) else math.isfinite(value)
 
 
 def _item_line(items: Any, k: int, fallback: int | None) -> int | None:
@@ -306,96 +344,13 @@ def _item_line(items: Any, k: int, fallback: int | None) -> int | None:
     return lines[k] if lines and k < len(lines) else fallback
 
 
-def _show(value: Any, limit: int = 80) -> str:
-    """A value as the user would write it in YAML, shortened."""
-    if isinstance(value, bool):
-        text = "true" if value else "false"
-    elif value is None:
-        text = "nothing"
-    elif isinstance(value, str):
-        text = repr(value)
-    elif isinstance(value, list | tuple):
-        text = "[" + ", ".join(_show(v, limit) for v in value) + "]"
-    elif isinstance(value, dict):
-        text = "{" + ", ".join(f"{k}: {_show(v, limit)}" for k, v in value.items()) + "}"
-    else:
-        text = str(value)
-    return text if len(text) <= limit else text[: limit - 3] + "..."
-
-
-# --- YAML with line numbers ---
-
-
-class _Map(dict[Any, Any]):
-    """A YAML mapping that remembers the lines of its keys and values (1-based)."""
-
-    line: int
-    key_lines: dict[Any, int]
-    value_lines: dict[Any, int]
-    duplicates: list[tuple[Any, int]]
-
-
-class _Seq(list[Any]):
-    """A YAML sequence that remembers the line of each item (1-based)."""
-
-    line: int
-    item_lines: list[int]
-
-
-class _LineLoader(yaml.SafeLoader):
-    """SafeLoader that records node lines and reads ``1e-6`` as a float (YAML 1.2)."""
-
-
-def _construct_map(loader: _LineLoader, node: yaml.MappingNode) -> _Map:
-    loader.flatten_mapping(node)
-    result = _Map()
-    result.line, result.key_lines, result.value_lines = node.start_mark.line + 1, {}, {}
-    result.duplicates = []
-    for key_node, value_node in node.value:
-        key = loader.construct_object(key_node, deep=True)
-        if key in result:
-            result.duplicates.append((key, key_node.start_mark.line + 1))
-        result[key] = loader.construct_object(value_node, deep=True)
-        result.key_lines[key] = key_node.start_mark.line + 1
-        result.value_lines[key] = value_node.start_mark.line + 1
-    return result
-
-
-def _construct_seq(loader: _LineLoader, node: yaml.SequenceNode) -> _Seq:
-    result = _Seq(loader.construct_object(item, deep=True) for item in node.value)
-    result.line = node.start_mark.line + 1
-    result.item_lines = [item.start_mark.line + 1 for item in node.value]
-    return result
-
-
-_LineLoader.add_constructor("tag:yaml.org,2002:map", _construct_map)
-_LineLoader.add_constructor("tag:yaml.org,2002:seq", _construct_seq)
-_LineLoader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
-    list("-+0123456789"),
-)
+# --- the YAML text ---
 
 
 def _load(text: str, source: str) -> dict[Any, Any]:
     """Parse the YAML; the top level must be a non-empty mapping."""
-    parse_yaml(text, source)  # syntax errors, reported the way every vimiqp reader does
-    data = yaml.load(text, Loader=_LineLoader)  # a SafeLoader: builds plain data only
+    expected = f"a mapping of scenario keys ({', '.join(TOP_REQUIRED)}, ...)"
+    data = load_mapping(text, source, expected)
     if data is None:
         raise ScenarioError(source, "<file>", "is empty (expected a scenario mapping)")
-    if not isinstance(data, dict):
-        raise ScenarioError(source, "<file>", "expected a mapping of scenario keys "
-                            f"({', '.join(TOP_REQUIRED)}, ...) (got {_show(data)})",
-                            getattr(data, "line", 1))
     return data
-
-
-def parse_yaml(text: str, source: str) -> Any:
-    """YAML text to Python data, with syntax errors as ScenarioError."""
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = mark.line + 1 if mark is not None else None
-        problem = getattr(exc, "problem", None) or "invalid YAML"
-        raise ScenarioError(source, "<yaml>", f"syntax error: {problem}", line) from None

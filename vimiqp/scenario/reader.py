@@ -22,4 +22,7 @@ def load_scenario(path: str | Path) -> Scenario:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise ScenarioError(str(path), "<file>", f"cannot be read ({exc.strerror})") from None
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(str(path), "<file>", "expected UTF-8 text (got the byte "
+                            f"0x{exc.object[exc.start]:02x} at offset {exc.start})") from None
     return parse_scenario(text, str(path))
