@@ -276,8 +276,10 @@ class _Block:
         value = self.data.get(name, default)
         if not isinstance(value, int) or isinstance(value, bool):
             self.fail(name, "expected a whole number", value)
-        if not lo <= value <= hi:
-            self.fail(name, f"expected a whole number at least {lo}, at most {hi}", value)
+        if value < lo:
+            self.fail(name, f"expected a whole number at least {lo} (from {lo} to {hi})", value)
+        if value > hi:
+            self.fail(name, f"expected a whole number from {lo} to {hi}", value)
         return value
 
     def numbers(self, name: str, expected: str, count: int, default: Any = _MISSING,
