@@ -34,6 +34,10 @@ class MotionFileError(VimiqpError):
     """A motion file for ``vimiqp contacts`` is malformed (``FILE:LINE: what is wrong``)."""
 
 
+class OutputError(VimiqpError):
+    """An output folder or file cannot be written (``FOLDER: what is wrong``)."""
+
+
 class GeometryError(VimiqpError):
     """Geometry that cannot be processed (degenerate polygons, empty free space)."""
 

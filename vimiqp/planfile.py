@@ -8,7 +8,7 @@ self-contained: it carries the world, the object and every force, so that
 from __future__ import annotations
 
 import json
-import math
+import reprlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -20,6 +20,10 @@ FORMAT = "vimiqp.plan/1"
 Status = Literal["solved", "no_path", "infeasible", "timeout"]
 STATUSES: tuple[str, ...] = ("solved", "no_path", "infeasible", "timeout")
 Vec = tuple[float, float]
+_SHORT = reprlib.Repr()  # for error messages: at most 3 levels, 6 items, 40 characters each
+_SHORT.maxlevel, _SHORT.maxlist, _SHORT.maxdict = 3, 6, 4
+_SHORT.maxstring = _SHORT.maxother = _SHORT.maxlong = 40
+MAX_MAGNITUDE = 1e9  # no number of a plan (m, rad, N, kg, s) is larger: beyond it is malformed
 
 
 @dataclass(frozen=True)
@@ -151,8 +155,15 @@ def read_plan(path: str | Path) -> Plan:
         data = json.loads(path.read_text(encoding="utf-8"))
     except OSError as exc:
         raise PlanFileError(f"{path}: cannot be read ({exc.strerror})") from None
+    except UnicodeDecodeError as exc:
+        raise PlanFileError(f"{path}: expected UTF-8 text (got the byte "
+                            f"0x{exc.object[exc.start]:02x} at offset {exc.start})") from None
     except json.JSONDecodeError as exc:
         raise PlanFileError(f"{path}: not JSON: {exc.msg} at line {exc.lineno}") from None
+    except RecursionError:
+        raise PlanFileError(f"{path}: not a plan: JSON nested too deeply") from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits
+        raise PlanFileError(f"{path}: not JSON: {exc}") from None
     return plan_from_dict(data, str(path))
 
 
@@ -191,10 +202,11 @@ def plan_from_dict(data: Any, source: str = "<plan>") -> Plan:
         friction_ground=None if ground is None else r.number(ground, "friction.ground"),
         start=r.pose(r.key(d, "start"), "start"),
         goal=r.pose(r.key(d, "goal"), "goal"),
-        steps=tuple(r.step(s, i) for i, s in enumerate(r.sequence(d.get("steps", []), "steps"))),
+        steps=tuple(r.step(s, i) for i, s in enumerate(r.sequence(r.key(d, "steps"), "steps"))),
         message=str(d.get("message", "")),
         stats=dict(r.mapping(d.get("stats", {}), "stats")),
-        node_path=tuple(int(n) for n in r.sequence(d.get("node_path", []), "node_path")),
+        node_path=tuple(r.integer(n, f"node_path[{i}]")
+                        for i, n in enumerate(r.sequence(d.get("node_path", []), "node_path"))),
     )
 
 
@@ -205,7 +217,7 @@ class _Reader:
         self.source = source
 
     def bad(self, key: str, expected: str, got: Any) -> None:
-        shown = repr(got)
+        shown = _SHORT.repr(got)  # bounded: a deep or huge value is cut, not rendered
         if len(shown) > 60:
             shown = shown[:57] + "..."
         raise PlanFileError(f"{self.source}: {key}: expected {expected} (got {shown})")
@@ -227,11 +239,16 @@ class _Reader:
 
     def number(self, value: Any, key: str, positive: bool = False) -> float:
         number = isinstance(value, int | float) and not isinstance(value, bool)
-        if not number or not math.isfinite(value):
-            self.bad(key, "a finite number", value)
+        if not number or not abs(value) <= MAX_MAGNITUDE:  # also false for NaN
+            self.bad(key, f"a finite number within +-{MAX_MAGNITUDE:g}", value)
         if positive and value <= 0:
             self.bad(key, "a positive number", value)
         return float(value)
+
+    def integer(self, value: Any, key: str) -> int:
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            self.bad(key, "a whole number, 0 or more", value)
+        return int(value)
 
     def vec(self, value: Any, key: str) -> Vec:
         seq = self.sequence(value, key)

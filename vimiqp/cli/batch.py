@@ -12,7 +12,15 @@ import click
 from rich.live import Live
 from rich.table import Table
 
-from vimiqp.cli.common import reports_errors, setup_logging, stderr, stdout
+from vimiqp.cli.common import (
+    SECONDS,
+    SEED,
+    reports_errors,
+    setup_logging,
+    stderr,
+    stdout,
+    writable_folder,
+)
 from vimiqp.runs.batch import BatchJob, BatchRow, check_files, exit_status, run_batch, write_summary
 
 STATUS_STYLE = {"solved": "green", "error": "bold red", "bad_input": "bold red",
@@ -26,9 +34,9 @@ NUMERIC = ("time (s)", "steps", "contact calls", "final gap")
               help="Worker processes (default: the number of cores).")
 @click.option("--out", default="outputs", show_default=True,
               help="Output folder: OUT/NAME/plan.json per scenario, OUT/summary.{json,csv}.")
-@click.option("--time-limit", type=click.FloatRange(min=0, min_open=True), default=None,
+@click.option("--time-limit", type=SECONDS, default=None,
               help="Seconds for each plan (default: each scenario's planner.time_limit).")
-@click.option("--seed", type=int, default=None, help="Random seed (default: planner.seed).")
+@click.option("--seed", type=SEED, default=None, help="Random seed (default: planner.seed).")
 @click.option("--solver", default=None, help="MILP solver (default: highs).")
 @click.option("--full", is_flag=True, help="Re-solve the whole trajectory at every edge.")
 @click.option("--no-render", is_flag=True, help="Do not draw plan.png and plan.gif.")
@@ -43,7 +51,10 @@ def batch(files: tuple[str, ...], jobs: int | None, out: str, time_limit: float 
     be read. A broken file or a crashing scenario is a row of the summary, never the end
     of the batch; Ctrl-C stops the workers and exits 130 without writing the summary."""
     setup_logging(-1 if quiet else 0)
+    writable_folder(Path(out))  # the summary goes there: know it before planning anything
     bad, good = check_files(files)
+    for row in bad:  # each unreadable file's one line, as validate prints it
+        click.echo(row.message, err=True)
     template = BatchJob(file="", out=out, seed=seed, time_limit=time_limit, solver=solver,
                         render=not no_render, incremental=False if full else None)
     workers = jobs or os.cpu_count() or 1

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import functools
 import logging
+import math
+import os
 import signal
 import sys
 import threading
@@ -15,7 +17,8 @@ import click
 from rich.console import Console
 from rich.logging import RichHandler
 
-from vimiqp.errors import PlanFileError, ScenarioError, SolverError, VimiqpError
+from vimiqp.errors import OutputError, PlanFileError, ScenarioError, SolverError, VimiqpError
+from vimiqp.options import MAX_SEED, MAX_TIME_LIMIT
 
 EXIT_OK = 0
 EXIT_NO_PLAN = 1  # also: verification failed
@@ -23,6 +26,27 @@ EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
 
 F = TypeVar("F", bound=Callable[..., Any])
+PLAN_FILES = ("plan.json", "plan.png", "plan.gif")  # what plan and contacts write in OUT/NAME
+
+
+class Seconds(click.FloatRange):
+    """A time limit: a number of seconds in (0, MAX_TIME_LIMIT]; NaN and inf are refused."""
+
+    name = "seconds"
+
+    def __init__(self) -> None:
+        super().__init__(min=0, max=MAX_TIME_LIMIT, min_open=True)
+
+    def convert(self, value: Any, param: click.Parameter | None,
+                ctx: click.Context | None) -> Any:
+        seconds = super().convert(value, param, ctx)
+        if math.isnan(seconds):
+            self.fail(f"{value!r} is not a number of seconds", param, ctx)
+        return seconds
+
+
+SECONDS = Seconds()
+SEED = click.IntRange(0, MAX_SEED)
 
 stdout = Console()
 stderr = Console(stderr=True)
@@ -59,6 +83,9 @@ def reports_errors(func: F) -> F:
                  EXIT_INTERRUPTED if interrupted.is_set() else EXIT_BAD_INPUT)
         except VimiqpError as exc:
             fail(str(exc), EXIT_BAD_INPUT)
+        except OSError as exc:  # a file vimiqp writes: the disk is full, a folder vanished
+            fail(f"{exc.filename or 'output'}: cannot be written ({exc.strerror or exc})",
+                 EXIT_BAD_INPUT)
         except KeyboardInterrupt:
             fail("interrupted", EXIT_INTERRUPTED)
 
@@ -80,8 +107,32 @@ def _watch_interrupts() -> threading.Event:
     return seen
 
 
-def output_dir(out: str | None, scenario_name: str) -> Path:
-    """Where a scenario's files go: ``OUT/NAME`` (default ``outputs/NAME``)."""
+def output_dir(out: str | None, scenario_name: str,
+               files: tuple[str, ...] = PLAN_FILES) -> Path:
+    """Where a scenario's files go: ``OUT/NAME`` (default ``outputs/NAME``), created and
+    checked writable, ``files`` in it not folders: before any planning, not after it."""
     path = Path(out or "outputs") / scenario_name
-    path.mkdir(parents=True, exist_ok=True)
+    writable_folder(path)
+    for name in files:
+        if (path / name).is_dir():
+            raise OutputError(f"{path / name}: is a folder, so the {name} cannot be written "
+                              "there (expected a file or nothing)")
     return path
+
+
+def writable_folder(path: Path) -> None:
+    """Create the folder ``path`` and prove it writable (a probe file) or raise OutputError."""
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise OutputError(f"{path}: expected an output folder (got a file)") from None
+    except OSError as exc:
+        raise OutputError(f"{path}: the output folder cannot be created ({exc.strerror})"
+                          ) from None
+    probe = path / f".vimiqp-probe-{os.getpid()}"
+    try:
+        probe.touch(exist_ok=False)
+        probe.unlink()
+    except OSError as exc:
+        raise OutputError(f"{path}: the output folder is not writable ({exc.strerror})"
+                          ) from None

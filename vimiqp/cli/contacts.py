@@ -3,26 +3,30 @@ already knows (no roadmap search): where the fingers touch and push, and with wh
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import click
 import numpy as np
 
-from vimiqp.cli.common import EXIT_NO_PLAN, fail, output_dir, reports_errors, setup_logging
+from vimiqp.cli.common import EXIT_NO_PLAN, SECONDS, fail, output_dir, reports_errors, setup_logging
 from vimiqp.cli.plan import summary
 from vimiqp.errors import MotionFileError
 from vimiqp.runs.pipeline import finish_plan
 from vimiqp.scenario import Scenario
+from vimiqp.scenario.checks import MAX_ANGLE
 from vimiqp.scenario.reader import load_scenario
 
 POSE_TOLERANCE = 1e-6  # metres / radians: the last row "is" the goal pose
+MAX_MOTION_ROWS = 10_000  # poses in one motion file (each is a knot of the contact MILPs)
+MAX_THETA = math.radians(MAX_ANGLE)  # radians, as for a scenario's poses
 
 
 @click.command("contacts")
 @click.argument("file", type=click.Path(dir_okay=False))
 @click.argument("motion", type=click.Path(exists=True, dir_okay=False))
 @click.option("--out", default=None, help="Output folder (default: outputs); writes OUT/NAME/.")
-@click.option("--time-limit", type=click.FloatRange(min=0, min_open=True), default=None,
+@click.option("--time-limit", type=SECONDS, default=None,
               help="Seconds for all contact optimisations (default: planner.time_limit).")
 @click.option("--no-cost", is_flag=True, help="Skip the final cost J; feasibility only.")
 @click.option("--no-render", is_flag=True, help="Do not draw plan.png and plan.gif.")
@@ -44,18 +48,19 @@ def contacts(file: str, motion: str, out: str | None, time_limit: float | None,
     scenario = load_scenario(file)
     legs = read_motion(Path(motion), scenario)
     options = scenario.planner.with_overrides(time_limit=time_limit)
+    folder = output_dir(out, scenario.name)  # writable before any contact optimisation
     result = plan_contacts(scenario, legs, options, final_cost=not no_cost)
-    outcome = finish_plan(result, scenario, output_dir(out, scenario.name), not no_render)
+    outcome = finish_plan(result, scenario, folder, not no_render)
     click.echo(summary(result, outcome.path, outcome.verification.passed))
-    if result.status != "solved":
-        fail(f"{scenario.name}: {result.status}: {result.message}", EXIT_NO_PLAN)
+    if not outcome.solved:
+        fail(f"{scenario.name}: {outcome.failure}", EXIT_NO_PLAN)
 
 
 def read_motion(path: Path, scenario: Scenario) -> list[np.ndarray]:
     """The legs of a motion file (see ``contacts``); raises MotionFileError."""
     legs: list[np.ndarray] = []
     rows: list[list[float]] = []
-    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+    for number, line in enumerate(_motion_text(path).splitlines(), start=1):
         text = line.split("#", 1)[0].strip()
         if not text:
             if rows and not line.strip():
@@ -70,10 +75,36 @@ def read_motion(path: Path, scenario: Scenario) -> list[np.ndarray]:
                     from None
             continue  # a header row
         if len(rows[-1]) != 3:
-            raise MotionFileError(f"{path}:{number}: expected x,y,theta (got {text!r})")
+            raise MotionFileError(f"{path}:{number}: expected x,y,theta (got {text[:80]!r})")
+        _check_row(rows[-1], f"{path}:{number}", scenario)
+        if sum(map(len, legs)) + len(rows) > MAX_MOTION_ROWS:
+            raise MotionFileError(f"{path}:{number}: expected at most {MAX_MOTION_ROWS} poses")
     if rows:
         legs.append(np.array(rows))
     return _anchored(legs, path, scenario)
+
+
+def _motion_text(path: Path) -> str:
+    try:
+        return path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise MotionFileError(f"{path}: expected UTF-8 text (got the byte "
+                              f"0x{exc.object[exc.start]:02x} at offset {exc.start})") from None
+
+
+def _check_row(row: list[float], where: str, scenario: Scenario) -> None:
+    """A pose must be finite, inside the boundary's bounding box, its angle within
+    +-MAX_THETA radians."""
+    x, y, theta = row
+    xs, ys = zip(*scenario.environment.boundary, strict=True)
+    if not all(math.isfinite(v) for v in row):
+        raise MotionFileError(f"{where}: expected finite numbers x,y,theta (got {row})")
+    if not (min(xs) <= x <= max(xs) and min(ys) <= y <= max(ys)):
+        raise MotionFileError(f"{where}: expected x in [{min(xs):g}, {max(xs):g}] and y in "
+                              f"[{min(ys):g}, {max(ys):g}], the world's bounds (got {row})")
+    if abs(theta) > MAX_THETA:
+        raise MotionFileError(f"{where}: expected theta within +-{MAX_THETA:.4g} rad "
+                              f"(got {theta:g})")
 
 
 def _anchored(legs: list[np.ndarray], path: Path, scenario: Scenario) -> list[np.ndarray]:

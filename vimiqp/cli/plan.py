@@ -10,7 +10,16 @@ import click
 from rich.live import Live
 from rich.text import Text
 
-from vimiqp.cli.common import EXIT_NO_PLAN, fail, output_dir, reports_errors, setup_logging, stderr
+from vimiqp.cli.common import (
+    EXIT_NO_PLAN,
+    SECONDS,
+    SEED,
+    fail,
+    output_dir,
+    reports_errors,
+    setup_logging,
+    stderr,
+)
 from vimiqp.planfile import Plan
 from vimiqp.runs.pipeline import PlanOutcome, plan_to_folder
 from vimiqp.scenario.reader import load_scenario
@@ -19,8 +28,8 @@ from vimiqp.scenario.reader import load_scenario
 @click.command("plan")
 @click.argument("file", type=click.Path(dir_okay=False))
 @click.option("--out", default=None, help="Output folder (default: outputs); writes OUT/NAME/.")
-@click.option("--seed", type=int, default=None, help="Random seed (default: planner.seed).")
-@click.option("--time-limit", type=click.FloatRange(min=0, min_open=True), default=None,
+@click.option("--seed", type=SEED, default=None, help="Random seed (default: planner.seed).")
+@click.option("--time-limit", type=SECONDS, default=None,
               help="Seconds for the whole plan (default: planner.time_limit).")
 @click.option("--solver", default=None, help="MILP solver (default: highs).")
 @click.option("--full", is_flag=True,
@@ -42,8 +51,8 @@ def plan(file: str, out: str | None, seed: int | None, time_limit: float | None,
     outcome = _plan_with_progress(scenario, options, folder, not no_render, quiet)
     result = outcome.plan
     click.echo(summary(result, outcome.path, outcome.verification.passed))
-    if result.status != "solved":
-        fail(f"{scenario.name}: {result.status}: {result.message}", EXIT_NO_PLAN)
+    if not outcome.solved:
+        fail(f"{scenario.name}: {outcome.failure}", EXIT_NO_PLAN)
 
 
 def _plan_with_progress(scenario: Any, options: Any, folder: Path, render: bool,
@@ -66,7 +75,7 @@ def summary(result: Plan, path: Path, verified: bool) -> str:
     final = s.get("final_cto") or {}
     gap = final.get("gap")
     lines = [
-        f"{result.scenario}: {result.status} in {s.get('planning_time_s', 0):.2f} s",
+        f"{result.scenario}: {_verdict(result, verified)} in {s.get('planning_time_s', 0):.2f} s",
         f"  steps {len(result.steps)}, region path {len(result.node_path)}, "
         f"contact calls {s.get('cto_calls', 0)}, final gap "
         + ("-" if gap is None else f"{gap:.2e}"),
@@ -76,6 +85,11 @@ def summary(result: Plan, path: Path, verified: bool) -> str:
     if result.status != "solved":
         lines.insert(2, "  " + _explored(s))
     return "\n".join(lines)
+
+
+def _verdict(result: Plan, verified: bool) -> str:
+    """The plan's status, except that a found plan failing verification is not solved."""
+    return "unverified" if result.status == "solved" and not verified else result.status
 
 
 def _explored(stats: dict[str, Any]) -> str:

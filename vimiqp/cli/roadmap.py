@@ -25,7 +25,8 @@ def roadmap(file: str, as_json: bool, out: str | None) -> None:
     scenario = load_scenario(file)
     graph = build_roadmap(scenario)
     values = value_iteration(graph)
-    picture = draw_roadmap(scenario, graph, values, output_dir(out, scenario.name) / "roadmap.png")
+    folder = output_dir(out, scenario.name, ("roadmap.png",))
+    picture = draw_roadmap(scenario, graph, values, folder / "roadmap.png")
     summary = _summary(scenario.name, graph, values) | {"picture": str(picture)}
     click.echo(json.dumps(summary, indent=2) if as_json else _text(summary))
     if not values.reachable:

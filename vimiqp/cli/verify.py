@@ -42,7 +42,7 @@ def verify(plan_file: Path, scenario_file: Path | None, as_json: bool, verbose: 
         console = stdout if stdout.is_terminal else Console(width=120)
         console.print(_table(result, str(plan_file)))
     if not result.passed:
-        fail(f"{plan_file}: verification failed: {_failed_rules(result)}", EXIT_NO_PLAN)
+        fail(f"{plan_file}: verification failed: {result.failed_rules()}", EXIT_NO_PLAN)
 
 
 def _table(result: Verification, title: str) -> Table:
@@ -54,8 +54,3 @@ def _table(result: Verification, title: str) -> Table:
         verdict = "pass" if c.passed else "[bold red]FAIL[/]"
         table.add_row(c.name, str(c.rule), value, f"{c.threshold:.3g}", verdict, c.where)
     return table
-
-
-def _failed_rules(result: Verification) -> str:
-    """E.g. ``rule 3 (finger cone at step 3, finger 0); rule 5 (force balance at step 2)``."""
-    return "; ".join(f"rule {c.rule} ({c.name} at {c.where})" for c in result.failures)

@@ -30,6 +30,21 @@ class PlanOutcome:
     verification: Verification
     path: Path
 
+    @property
+    def solved(self) -> bool:
+        """A plan is solved only when the planner found it AND it passed verification."""
+        return self.plan.status == "solved" and self.verification.passed
+
+    @property
+    def failure(self) -> str:
+        """Which level failed and why ("" when solved): the planner's message, or the
+        verification's failed rules for a found plan that breaks them."""
+        if self.solved:
+            return ""
+        if self.plan.status == "solved":
+            return f"verification failed: {self.verification.failed_rules()}"
+        return f"{self.plan.status}: {self.plan.message}"
+
 
 def plan_to_folder(scenario: Scenario, options: PlannerOptions, folder: Path, render: bool,
                    progress: Callable[[dict[str, Any]], None] | None = None) -> PlanOutcome:
@@ -47,6 +62,9 @@ def finish_plan(result: Plan, scenario: Scenario, folder: Path, render: bool) ->
     verification = verify_plan(result, scenario)
     result = dataclasses.replace(result, stats=result.stats | {
         "verification": verification.as_dict()})
+    if result.status == "solved" and not verification.passed:  # never call it solved
+        result = dataclasses.replace(
+            result, message=f"verification failed: {verification.failed_rules()}")
     path = write_plan(result, folder / "plan.json")
     if render:
         from vimiqp.render.animation import draw_animation  # matplotlib only when drawing

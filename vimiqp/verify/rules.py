@@ -37,6 +37,10 @@ G = 9.81  # m/s^2, also the normalisation of traversal plans (which have no grav
 ENDPOINT_TOL = 1e-6  # rule 1: first/last pose vs start/goal, position (m) and angle (rad)
 PENETRATION_TOL = 1e-3  # rule 2: depth of the object outside the free space (m)
 SWEEP_STEP = 2e-3  # rule 2: no object point moves more than this between two checks (m)
+# Rule 2: a pair of steps needing more sub-steps fails (20 m of travel; a planned step moves
+# a few cm); so does a plan needing more in all (the check stays well under a minute).
+MAX_SWEEP_SUBSTEPS = 10_000
+MAX_SWEEP_CHECKS = 200_000
 FINGER_FACET_TOL = 1e-4  # rule 3: distance of a contact finger from its facet segment (m)
 CONE_TOL = 1e-4  # rules 3, 4: tangential force beyond mu * normal, or pulling force (N)
 IDLE_FORCE_TOL = 1e-6  # rule 3: force of a finger with facet null (N)
@@ -89,6 +93,10 @@ class Verification:
     def failures(self) -> tuple[Check, ...]:
         """The checks that failed, in order."""
         return tuple(c for c in self.checks if not c.passed)
+
+    def failed_rules(self) -> str:
+        """E.g. ``rule 3 (finger cone at step 3, finger 0); rule 5 (force balance at step 2)``."""
+        return "; ".join(f"rule {c.rule} ({c.name} at {c.where})" for c in self.failures)
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready, for a plan's ``stats.verification``."""
@@ -143,21 +151,39 @@ def _endpoint_checks(plan: Plan) -> list[Check]:
 
 def _penetration_check(plan: Plan, free: BaseGeometry) -> Check:
     found: list[tuple[float, str]] = []
-    reach = geo.reach(plan)
     poses = [np.asarray(s.pose, dtype=float) for s in plan.steps]
+    counts = _sweep_counts(plan, poses)
+    if sum(counts) > MAX_SWEEP_CHECKS:
+        found.append((math.inf, f"every step: {sum(counts)} sweep checks needed, more than "
+                                f"{MAX_SWEEP_CHECKS}"))
+        counts = [1] * len(counts)  # the plan fails anyway: check the steps alone
     for i, pose in enumerate(poses):
         found.append((geo.depth(geo.outline(plan, pose), free), f"step {i}"))
         if i == 0:
             continue
+        n = counts[i - 1]
+        if n > MAX_SWEEP_SUBSTEPS:
+            found.append((math.inf, f"between steps {i - 1} and {i}: moves too far to sweep "
+                                    f"({n} checks needed, more than {MAX_SWEEP_SUBSTEPS})"))
+            continue
         delta = pose - poses[i - 1]
-        # the farthest any object point moves between the two poses bounds the sub-steps
-        travel = math.hypot(delta[0], delta[1]) + abs(delta[2]) * reach
-        n = max(1, math.ceil(travel / SWEEP_STEP))
         for k in range(1, n):
             between = poses[i - 1] + delta * (k / n)
             found.append((geo.depth(geo.outline(plan, between), free),
                           f"between steps {i - 1} and {i} (s={k / n:.2f})"))
     return _worst("penetration", 2, PENETRATION_TOL, found)
+
+
+def _sweep_counts(plan: Plan, poses: list[np.ndarray]) -> list[int]:
+    """Sub-steps between each pair of poses so that no object point moves more than
+    SWEEP_STEP between two checks (the farthest point's travel bounds them)."""
+    reach = geo.reach(plan)
+    counts = []
+    for before, after in zip(poses, poses[1:], strict=False):
+        delta = after - before
+        travel = math.hypot(delta[0], delta[1]) + abs(delta[2]) * reach
+        counts.append(max(1, math.ceil(min(travel / SWEEP_STEP, 1e18))))
+    return counts
 
 
 # --- rule 3 ------------------------------------------------------------------------------
