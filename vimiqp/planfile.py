@@ -154,16 +154,16 @@ def read_plan(path: str | Path) -> Plan:
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except OSError as exc:
-        raise PlanFileError(f"{path}: cannot be read ({exc.strerror})") from None
+        raise PlanFileError(f"{path}: <file>: cannot be read ({exc.strerror})") from None
     except UnicodeDecodeError as exc:
-        raise PlanFileError(f"{path}: expected UTF-8 text (got the byte "
+        raise PlanFileError(f"{path}: <file>: expected UTF-8 text (got the byte "
                             f"0x{exc.object[exc.start]:02x} at offset {exc.start})") from None
     except json.JSONDecodeError as exc:
-        raise PlanFileError(f"{path}: not JSON: {exc.msg} at line {exc.lineno}") from None
+        raise PlanFileError(f"{path}: <json>: not JSON: {exc.msg} at line {exc.lineno}") from None
     except RecursionError:
-        raise PlanFileError(f"{path}: not a plan: JSON nested too deeply") from None
+        raise PlanFileError(f"{path}: <json>: nested too deeply for a plan") from None
     except ValueError as exc:  # e.g. an integer of more than 4300 digits
-        raise PlanFileError(f"{path}: not JSON: {exc}") from None
+        raise PlanFileError(f"{path}: <json>: not JSON: {exc}") from None
     return plan_from_dict(data, str(path))
 
 
@@ -224,7 +224,7 @@ class _Reader:
 
     def key(self, d: dict[str, Any], name: str) -> Any:
         if name not in d:
-            raise PlanFileError(f"{self.source}: {name}: missing")
+            raise PlanFileError(f"{self.source}: {name}: required key is missing")
         return d[name]
 
     def mapping(self, value: Any, key: str) -> dict[str, Any]:

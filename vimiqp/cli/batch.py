@@ -13,6 +13,7 @@ from rich.live import Live
 from rich.table import Table
 
 from vimiqp.cli.common import (
+    JOBS,
     SECONDS,
     SEED,
     reports_errors,
@@ -30,7 +31,7 @@ NUMERIC = ("time (s)", "steps", "contact calls", "final gap")
 
 @click.command("batch")
 @click.argument("files", nargs=-1, required=True, metavar="FILE...")
-@click.option("--jobs", "-j", type=click.IntRange(min=1), default=None,
+@click.option("--jobs", "-j", type=JOBS, default=None,
               help="Worker processes (default: the number of cores).")
 @click.option("--out", default="outputs", show_default=True,
               help="Output folder: OUT/NAME/plan.json per scenario, OUT/summary.{json,csv}.")

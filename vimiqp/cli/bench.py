@@ -11,22 +11,25 @@ from typing import Any
 
 import click
 
-from vimiqp.cli.common import reports_errors, setup_logging, stdout
+from vimiqp.cli.common import JOBS, SECONDS, reports_errors, setup_logging, stdout
 from vimiqp.fileio import write_json_atomic, write_text_atomic
 from vimiqp.runs.bench import BenchSettings, machine_info, main_jobs, run_bench
+
+MAX_REPEAT = 1000  # runs per scenario
+MAX_GOALS = 1000  # intermediate goals of the complexity analysis
 
 
 @click.command("bench")
 @click.argument("files", nargs=-1, metavar="[FILE...]")
-@click.option("--repeat", type=click.IntRange(min=1), default=3, show_default=True,
+@click.option("--repeat", type=click.IntRange(1, MAX_REPEAT), default=3, show_default=True,
               help="Runs per scenario, with seeds 0..N-1.")
 @click.option("--out", default="outputs", show_default=True,
               help="Output folder: OUT/bench/results.{json,md}, OUT/bench/complexity.png.")
-@click.option("--time-limit", type=click.FloatRange(min=0, min_open=True), default=40.0,
+@click.option("--time-limit", type=SECONDS, default=40.0,
               show_default=True, help="Seconds for each plan.")
-@click.option("--jobs", "-j", type=click.IntRange(min=1), default=2, show_default=True,
+@click.option("--jobs", "-j", type=JOBS, default=2, show_default=True,
               help="Worker processes.")
-@click.option("--goals", type=click.IntRange(min=2), default=8, show_default=True,
+@click.option("--goals", type=click.IntRange(2, MAX_GOALS), default=8, show_default=True,
               help="Intermediate goals of the complexity analysis.")
 @click.option("--skip-complexity", is_flag=True, help="No complexity analysis.")
 @click.option("--skip-ablations", is_flag=True, help="No ablations.")

@@ -47,6 +47,7 @@ class Seconds(click.FloatRange):
 
 SECONDS = Seconds()
 SEED = click.IntRange(0, MAX_SEED)
+JOBS = click.IntRange(1, 256)  # worker processes
 
 stdout = Console()
 stderr = Console(stderr=True)
