@@ -43,7 +43,7 @@ VERIFY_LIMIT_S = 20.0
 RENDER_LIMIT_S = 40.0
 
 BOMB = "".join(f"{c}: &{c} [{', '.join([f'*{p}'] * 9) if p else 'lol'}]\n"
-               for p, c in zip(" abcdefgh", "abcdefghi", strict=True))
+               for p, c in zip(["", *"abcdefgh"], "abcdefghi", strict=True))
 BAD_VALUES: list[Any] = [
     None, True, "abc", "", [], {}, {"a": 1}, [1], [1, 2], [[[[1]]]], math.nan, math.inf,
     -math.inf, 1e300, -1e300, 1e308, 10**400, 2**63, 10**12, 0, -1, 1e-9, 1e-300, "a" * 300,
@@ -184,8 +184,24 @@ def test_validate_never_crashes(case: tuple[str, bytes], fuzz_dir: Path) -> None
     assert_clean(result, elapsed, VALIDATE_LIMIT_S, str(path))
 
 
+EDGE_EDITS: list[tuple[tuple[str, ...], Any]] = [  # valid values at the documented limits
+    (("object", "mass"), 1e-3), (("object", "mass"), 1e3), (("planner", "slices"), 360),
+    (("planner", "dt"), 10), (("planner", "max_samples"), 1),
+    (("planner", "mccormick_segments"), 100), (("fingers", "count"), 4),
+    (("friction", "finger"), 0), (("friction", "environment"), 2),
+]
+
+
+@st.composite
+def edge_scenario_bytes(draw: Callable[..., Any]) -> tuple[str, bytes]:
+    """block-pivot with one value at a documented limit: valid, so it is planned."""
+    path, value = draw(st.sampled_from(EDGE_EDITS))
+    data = mutate(BASES["block-pivot.yaml"], path, "replace", value)
+    return "block-pivot.yaml", yaml.safe_dump(data, sort_keys=False).encode()
+
+
 @settings(BASE, max_examples=8)
-@given(case=scenario_bytes())
+@given(case=st.one_of(scenario_bytes(), edge_scenario_bytes()))
 def test_plan_never_crashes(case: tuple[str, bytes], fuzz_dir: Path) -> None:
     name, content = case
     path = _write(fuzz_dir, "mutated-plan", content, ".yaml")
