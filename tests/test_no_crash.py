@@ -256,7 +256,7 @@ def test_plan_without_steps_is_malformed(tmp_path: Path) -> None:
     del data["steps"]
     path = tmp_path / "plan.json"
     path.write_text(json.dumps(data))
-    assert "steps: required key is missing" in one_line(run("verify", str(path)))
+    assert "steps: missing (a required key)" in one_line(run("verify", str(path)))
 
 
 def test_written_plan_still_reads(tmp_path: Path) -> None:

@@ -224,7 +224,7 @@ class _Reader:
 
     def key(self, d: dict[str, Any], name: str) -> Any:
         if name not in d:
-            raise PlanFileError(f"{self.source}: {name}: required key is missing")
+            raise PlanFileError(f"{self.source}: {name}: missing (a required key)")
         return d[name]
 
     def mapping(self, value: Any, key: str) -> dict[str, Any]:
