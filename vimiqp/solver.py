@@ -222,6 +222,7 @@ def _highs_with_start() -> type:
         start_from: pyo.ConcreteModel | None = None
 
         def _solve(self) -> Any:
+            _without_interrupt_callbacks(self._solver_model)
             if self.start_from is not None:
                 columns = self._pyomo_var_to_solver_var_map
                 pairs = [(columns[id(v)], float(v.value))
@@ -250,6 +251,41 @@ def _highs_with_start() -> type:
                 del highs.passHessian
 
     return HighsWithStart
+
+
+def _without_interrupt_callbacks(highs: Any) -> None:
+    """Keep HiGHS from running Python callbacks during a solve.
+
+    pyomo sets highspy's ``HandleKeyboardInterrupt`` just before each run, which registers
+    Python interrupt callbacks; a signal's exception (Ctrl-C's KeyboardInterrupt, a batch
+    worker's SIGTERM) is then raised inside a callback, printed as a bare traceback and
+    swallowed, and the solve ends as an error: the plan went on after Ctrl-C. Without the
+    callbacks the exception is raised when the solve returns (a solve is bounded by its
+    work limits), where the CLI and the batch workers handle it."""
+    cls: type = _highs_without_interrupts(type(highs))  # type: ignore[arg-type]
+    if type(highs) is not cls:
+        highs.HandleKeyboardInterrupt = False
+        highs.__class__ = cls
+
+
+@functools.cache
+def _highs_without_interrupts(base: Any) -> type:
+    """``base`` (highspy's Highs) with ``HandleKeyboardInterrupt`` pinned to False."""
+    if getattr(base, "_vimiqp_no_interrupts", False):
+        return base
+
+    class HighsWithoutInterrupts(base):
+        _vimiqp_no_interrupts = True
+
+        @property
+        def HandleKeyboardInterrupt(self) -> bool:  # noqa: N802 - highspy's name
+            return False
+
+        @HandleKeyboardInterrupt.setter
+        def HandleKeyboardInterrupt(self, value: bool) -> None:  # noqa: N802
+            """Ignored: see ``_without_interrupt_callbacks``."""
+
+    return HighsWithoutInterrupts
 
 
 def _ignore(*args: Any) -> None:
