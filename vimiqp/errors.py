@@ -26,6 +26,12 @@ class ScenarioError(VimiqpError):
         super().__init__(f"{where}: {key}: {problem}")
 
 
+class OptionsError(VimiqpError, ValueError):
+    """A planner option is out of its range (``planner.NAME: expected ... (got ...)``).
+
+    Also a ``ValueError``, since a bad value is what it is."""
+
+
 class PlanFileError(VimiqpError):
     """A plan file is malformed (not `vimiqp.plan/1`)."""
 

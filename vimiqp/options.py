@@ -11,6 +11,8 @@ import math
 from dataclasses import dataclass, fields, replace
 from typing import Any
 
+from vimiqp.errors import OptionsError
+
 # Upper bounds of the scenario's planner block (docs/scenario-format.md, "Limits"): far
 # beyond any useful value, low enough that no value can exhaust memory or overflow.
 MAX_SLICES = 360
@@ -19,6 +21,20 @@ MAX_MCCORMICK_SEGMENTS = 100
 MAX_SEED = 2**32 - 1
 MAX_DT = 10.0  # seconds
 MAX_TIME_LIMIT = 1e6  # seconds (11.6 days)
+
+# Every field's range, checked on construction (``PlannerOptions.__post_init__``).
+WHOLE_RANGES: dict[str, tuple[int, int]] = {
+    "slices": (1, MAX_SLICES), "max_samples": (1, MAX_SAMPLES),
+    "mccormick_segments": (1, MAX_MCCORMICK_SEGMENTS), "seed": (0, MAX_SEED),
+    "coarse_segments": (1, MAX_MCCORMICK_SEGMENTS), "polish_rounds": (0, 100),
+    "grasp_candidates": (0, 1000), "grasp_min_steps": (1, 10**6), "oa_iterations": (1, 1000),
+    "window": (0, 1000), "wide_window": (0, 1000), "dwell_steps": (0, 1000),
+    "chunk_steps": (1, 1000), "mip_node_limit": (1, 10**9)}
+POSITIVE = ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rotation",
+            "contact_tolerance", "slip_speed", "torque_tolerance")
+NON_NEGATIVE = ("touch_tolerance", "finger_radius", "p_inside", "p_edge", "facet_margin",
+                "finger_reach", "weight_force", "weight_acceleration", "weight_margin")
+FLAGS = ("pivot_samples", "exact_polish", "incremental")
 
 @dataclass(frozen=True)
 class PlannerOptions:
@@ -68,38 +84,38 @@ class PlannerOptions:
     mip_node_limit: int = 500  # HiGHS branch-and-bound nodes per MILP solve (work, not s)
 
     def __post_init__(self) -> None:
-        _check_whole(self.slices, "slices", 1, MAX_SLICES)
+        """Validate every field; raise ``OptionsError`` naming the first bad one."""
         lo, hi = self.slice_range
         _check(math.isfinite(lo) and math.isfinite(hi) and lo <= hi, "slice_range",
                "finite lo <= hi", self.slice_range)
         _check(self.slices == 1 or hi > lo, "slice_range", "a non-empty range", self.slice_range)
-        for name in ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rotation",
-                     "contact_tolerance", "slip_speed"):
-            value = getattr(self, name)
-            _check(math.isfinite(value) and value > 0, name, "a positive number", value)
-        _check_whole(self.max_samples, "max_samples", 1, MAX_SAMPLES)
-        _check_whole(self.mccormick_segments, "mccormick_segments", 1, MAX_MCCORMICK_SEGMENTS)
-        _check_whole(self.seed, "seed", 0, MAX_SEED)
+        for name, (low, high) in WHOLE_RANGES.items():
+            _check_whole(getattr(self, name), name, low, high)
+        for name in POSITIVE:
+            _check_number(getattr(self, name), name, positive=True)
+        for name in NON_NEGATIVE:
+            _check_number(getattr(self, name), name, positive=False)
+        for name in FLAGS:
+            _check(isinstance(getattr(self, name), bool), name, "true or false",
+                   getattr(self, name))
         _check(self.dt <= MAX_DT, "dt", f"at most {MAX_DT:g} s", self.dt)
         _check(self.time_limit <= MAX_TIME_LIMIT, "time_limit", f"at most {MAX_TIME_LIMIT:g} s",
                self.time_limit)
-        _check(self.window >= 0, "window", "0 or more", self.window)
-        _check(self.mip_node_limit >= 1, "mip_node_limit", "at least 1", self.mip_node_limit)
-        _check(self.grasp_candidates >= 0, "grasp_candidates", "0 or more",
-               self.grasp_candidates)
-        _check(self.grasp_min_steps >= 1, "grasp_min_steps", "at least 1", self.grasp_min_steps)
+        _check(self.facet_margin < 0.5, "facet_margin", "less than 0.5 (of a facet)",
+               self.facet_margin)
+        _check(isinstance(self.solver, str) and bool(self.solver), "solver", "a solver name",
+               self.solver)
         _check(self.successor_order in ("value", "random"), "successor_order",
                "'value' or 'random'", self.successor_order)
-        _check(0 <= self.p_inside and 0 <= self.p_edge and self.p_inside + self.p_edge <= 1,
-               "p_inside/p_edge", "probabilities summing to at most 1",
-               (self.p_inside, self.p_edge))
+        _check(self.p_inside + self.p_edge <= 1, "p_inside/p_edge",
+               "probabilities summing to at most 1", (self.p_inside, self.p_edge))
 
     def with_overrides(self, **changes: Any) -> PlannerOptions:
         """Return a copy with the given fields replaced (``None`` values are ignored)."""
         known = {f.name for f in fields(self)}
         unknown = set(changes) - known
         if unknown:
-            raise ValueError(f"unknown planner options: {sorted(unknown)}")
+            raise OptionsError(f"unknown planner options: {sorted(unknown)}")
         return replace(self, **{k: v for k, v in changes.items() if v is not None})
 
     def slice_angles(self) -> tuple[float, ...]:
@@ -116,6 +132,12 @@ def _check_whole(value: object, name: str, lo: int, hi: int) -> None:
     _check(ok, name, f"a whole number from {lo} to {hi}", value)
 
 
+def _check_number(value: object, name: str, positive: bool) -> None:
+    ok = isinstance(value, int | float) and not isinstance(value, bool) \
+        and math.isfinite(value) and (value > 0 if positive else value >= 0)
+    _check(ok, name, "a positive number" if positive else "a number, 0 or more", value)
+
+
 def _check(ok: bool, name: str, expected: str, got: object) -> None:
     if not ok:
-        raise ValueError(f"planner.{name}: expected {expected} (got {got!r})")
+        raise OptionsError(f"planner.{name}: expected {expected} (got {got!r})")
