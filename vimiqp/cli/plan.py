@@ -43,12 +43,13 @@ def plan(file: str, out: str | None, seed: int | None, time_limit: float | None,
     """Plan the scenario FILE and write OUT/NAME/plan.json (+ plan.png, plan.gif).
 
     Exit 0 when solved, 1 when there is no plan, 2 on bad input."""
+    started = time.perf_counter()  # the time limit counts the reading and pyomo's import too
     setup_logging(-1 if quiet else verbose)
     scenario = load_scenario(file)
     options = scenario.planner.with_overrides(seed=seed, time_limit=time_limit, solver=solver,
                                               incremental=False if full else None)
     folder = output_dir(out, scenario.name)
-    outcome = _plan_with_progress(scenario, options, folder, not no_render, quiet)
+    outcome = _plan_with_progress(scenario, options, folder, not no_render, quiet, started)
     result = outcome.plan
     click.echo(summary(result, outcome.path, outcome.verification.passed))
     if not outcome.solved:
@@ -56,17 +57,16 @@ def plan(file: str, out: str | None, seed: int | None, time_limit: float | None,
 
 
 def _plan_with_progress(scenario: Any, options: Any, folder: Path, render: bool,
-                        quiet: bool) -> PlanOutcome:
+                        quiet: bool, started: float) -> PlanOutcome:
     if quiet or not stderr.is_terminal:
-        return plan_to_folder(scenario, options, folder, render)
-    started = time.perf_counter()
+        return plan_to_folder(scenario, options, folder, render, started_at=started)
     with Live(Text("planning ..."), console=stderr, transient=True) as live:
         def progress(event: dict[str, Any]) -> None:
             live.update(Text(
                 f"{scenario.name}: region {event['region']}  steps {event['steps']}  "
                 f"edges tried {event['edges_tried']}  contact calls {event['cto_calls']}  "
                 f"{time.perf_counter() - started:.1f} s"))
-        return plan_to_folder(scenario, options, folder, render, progress)
+        return plan_to_folder(scenario, options, folder, render, progress, started)
 
 
 def summary(result: Plan, path: Path, verified: bool) -> str:

@@ -9,7 +9,6 @@ from typing import Any
 import click
 
 from vimiqp.cli.common import EXIT_NO_PLAN, fail, output_dir, reports_errors
-from vimiqp.render.roadmap import draw_roadmap
 from vimiqp.roadmap import Roadmap, RoadmapValues, best_region_path, build_roadmap, value_iteration
 from vimiqp.scenario.reader import load_scenario
 
@@ -26,6 +25,8 @@ def roadmap(file: str, as_json: bool, out: str | None) -> None:
     graph = build_roadmap(scenario, scenario.planner)
     values = value_iteration(graph)
     folder = output_dir(out, scenario.name, ("roadmap.png",))
+    from vimiqp.render.roadmap import draw_roadmap  # matplotlib: ~1.4 s, only when drawing
+
     picture = draw_roadmap(scenario, graph, values, folder / "roadmap.png")
     summary = _summary(scenario.name, graph, values) | {"picture": str(picture)}
     click.echo(json.dumps(summary, indent=2) if as_json else _text(summary))

@@ -47,12 +47,17 @@ class PlanOutcome:
 
 
 def plan_to_folder(scenario: Scenario, options: PlannerOptions, folder: Path, render: bool,
-                   progress: Callable[[dict[str, Any]], None] | None = None) -> PlanOutcome:
+                   progress: Callable[[dict[str, Any]], None] | None = None,
+                   started_at: float | None = None) -> PlanOutcome:
     """Plan, verify, write ``folder/plan.json`` (atomically) and, if ``render``, the
-    storyboard ``plan.png`` and animation ``plan.gif`` (both atomic too)."""
+    storyboard ``plan.png`` and animation ``plan.gif`` (both atomic too).
+
+    The time limit counts from ``started_at`` (``time.perf_counter()``; default: now), so a
+    command can count its own start-up (importing pyomo takes about a second)."""
     from vimiqp.search.forward import plan as run_planner  # pyomo loads only when planning
 
-    result = run_planner(scenario, options, np.random.default_rng(options.seed), progress)
+    result = run_planner(scenario, options, np.random.default_rng(options.seed), progress,
+                         started_at)
     return finish_plan(result, scenario, folder, render)
 
 

@@ -90,11 +90,17 @@ class _Search:
 
 
 def plan(scenario: Scenario, options: PlannerOptions | None = None,
-         rng: np.random.Generator | None = None, progress: Progress | None = None) -> Plan:
-    """Plan ``scenario``; the plan's status says solved, no_path, infeasible or timeout."""
+         rng: np.random.Generator | None = None, progress: Progress | None = None,
+         started_at: float | None = None) -> Plan:
+    """Plan ``scenario``; the plan's status says solved, no_path, infeasible or timeout.
+
+    ``options.time_limit`` counts from ``started_at`` (a ``time.perf_counter()`` reading,
+    e.g. when the command began, so that its start-up counts too), else from now. The
+    clock only ends the search; it never chooses between motions."""
     options = options or scenario.planner
     rng = rng if rng is not None else np.random.default_rng(options.seed)
     start = time.perf_counter()
+    deadline = (start if started_at is None else started_at) + options.time_limit
     roadmap = build_roadmap(scenario, options)
     values = value_iteration(roadmap)
     roadmap_stats = RoadmapStats(nodes=len(roadmap.regions), edges=len(roadmap.edges),
@@ -105,7 +111,7 @@ def plan(scenario: Scenario, options: PlannerOptions | None = None,
         return plan_from_trajectory(scenario, None, "no_path", "roadmap: " + values.message,
                                     stats, ())
     search = _Search(scenario, options, roadmap, values, rng,
-                     start + options.time_limit, progress, free=free_space(scenario.environment))
+                     deadline, progress, free=free_space(scenario.environment))
     search.trajectory.extend(np.array([scenario.start.as_tuple()]))
     status, message, path = _run(search)
     stats = _search_stats(search, time.perf_counter() - start, roadmap_stats)
