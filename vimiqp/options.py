@@ -35,6 +35,7 @@ class PlannerOptions:
     max_step_translation: float = 0.1  # metres the object may move in one step
     max_step_rotation: float = math.radians(20.0)  # radians it may turn in one step
     pivot_samples: bool = True  # also try turning about a touching corner (tries 2-3)
+    every_proposal: bool = False  # --explore: every proposal kind at every edge (proposals.py)
     p_inside: float = 0.5  # p1 of Sec. IV-B: sample inside the region
     p_edge: float = 0.375  # p2: sample on an edge; the rest on a vertex
     # --- contact optimisation ---
@@ -89,6 +90,11 @@ class PlannerOptions:
         if unknown:
             raise ValueError(f"unknown planner options: {sorted(unknown)}")
         return replace(self, **{k: v for k, v in changes.items() if v is not None})
+
+    def explored(self) -> PlannerOptions:
+        """``--explore``: twice the motions per edge, and every proposal kind at every edge
+        (supported pivots after the straight line and the pivot; proposals.py)."""
+        return replace(self, max_samples=2 * self.max_samples, every_proposal=True)
 
     def slice_angles(self) -> tuple[float, ...]:
         """The regular orientation slices (radians), both ends of the range included."""

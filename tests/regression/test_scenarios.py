@@ -2,7 +2,7 @@
 
 Every scenario is planned once per session (two worker processes, no pictures), with the
 time limit its baseline entry records. Against the baseline: the status is the same (an
-unsolved search may end in timeout or infeasible, whichever the machine's speed gives); a
+unsolved search may end in timeout or exhausted, whichever the machine's speed gives); a
 `solved` plan passes the independent verifier (with its scenario), takes exactly the
 baseline's steps and contact calls, and its final objective agrees to 1e-6 (the
 tolerances stated in baseline.json): decisions depend only on the scenario, the options
@@ -64,7 +64,7 @@ def _within(found: float, expected: float, tol: dict[str, float]) -> bool:
 
 # Which of the search's give-up outcomes a run ends in depends on how far it gets before
 # its time limit, i.e. on the machine's speed; a plan, once found, does not.
-GIVE_UP = {"timeout", "infeasible"}
+GIVE_UP = {"timeout", "exhausted"}
 
 
 @pytest.mark.parametrize("stem", sorted(_baseline()["scenarios"]))

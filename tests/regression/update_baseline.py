@@ -5,7 +5,7 @@ baseline.json then shows in review what the change did to each paper task.
 
 A scenario is planned with ``DISCOVERY_LIMIT_S``; its status, steps, contact calls and
 final objective are recorded with the time limit the regression test will give it:
-``DISCOVERY_LIMIT_S`` when it finished (solved, no_path, infeasible), ``TIMEOUT_LIMIT_S``
+``DISCOVERY_LIMIT_S`` when it finished (solved, no_path, infeasible, exhausted), ``TIMEOUT_LIMIT_S``
 when it timed out (the search is seeded, so a plan that does not finish in 60 s does not
 finish in 20 s either, and CI does not spend a minute to learn that again).
 """

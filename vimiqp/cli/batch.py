@@ -31,12 +31,16 @@ NUMERIC = ("time (s)", "steps", "contact calls", "final gap")
 @click.option("--seed", type=int, default=None, help="Random seed (default: planner.seed).")
 @click.option("--solver", default=None, help="MILP solver (default: highs).")
 @click.option("--full", is_flag=True, help="Re-solve the whole trajectory at every edge.")
+@click.option("--max-samples", type=click.IntRange(min=1), default=None,
+              help="Sampled motions per roadmap edge (default: each planner.max_samples).")
+@click.option("--explore", is_flag=True,
+              help="Twice the motions per edge, and every proposal kind at every edge.")
 @click.option("--no-render", is_flag=True, help="Do not draw plan.png and plan.gif.")
 @click.option("-q", "--quiet", is_flag=True, help="No live table, warnings only.")
 @reports_errors
 def batch(files: tuple[str, ...], jobs: int | None, out: str, time_limit: float | None,
-          seed: int | None, solver: str | None, full: bool, no_render: bool,
-          quiet: bool) -> None:
+          seed: int | None, solver: str | None, full: bool, max_samples: int | None,
+          explore: bool, no_render: bool, quiet: bool) -> None:
     """Plan every scenario FILE in parallel worker processes; print and write a summary.
 
     Exit 0 if every scenario is solved (and verified), 1 otherwise, 2 if no file could
@@ -45,7 +49,8 @@ def batch(files: tuple[str, ...], jobs: int | None, out: str, time_limit: float 
     setup_logging(-1 if quiet else 0)
     bad, good = check_files(files)
     template = BatchJob(file="", out=out, seed=seed, time_limit=time_limit, solver=solver,
-                        render=not no_render, incremental=False if full else None)
+                        render=not no_render, incremental=False if full else None,
+                        overrides=(("max_samples", max_samples),), explore=explore)
     workers = jobs or os.cpu_count() or 1
     board = _Board(files, bad)
     todo = [dataclasses.replace(template, file=f) for f in good]
@@ -57,7 +62,8 @@ def batch(files: tuple[str, ...], jobs: int | None, out: str, time_limit: float 
             planned = run_batch(todo, workers, board.update) if todo else []
     rows = _in_file_order(files, bad + planned)
     settings = {"files": list(files), "jobs": workers, "time_limit": time_limit, "seed": seed,
-                "solver": solver, "full": full, "render": not no_render}
+                "solver": solver, "full": full, "render": not no_render,
+                "max_samples": max_samples, "explore": explore}
     json_path, csv_path = write_summary(rows, Path(out), settings)
     stdout.print(summary_table(rows))
     for row in rows:  # the why of each failure, one line each (too long for a column)

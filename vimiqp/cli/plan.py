@@ -25,19 +25,28 @@ from vimiqp.scenario.reader import load_scenario
 @click.option("--solver", default=None, help="MILP solver (default: highs).")
 @click.option("--full", is_flag=True,
               help="Re-solve the whole trajectory at every edge (the paper's scheme).")
+@click.option("--max-samples", type=click.IntRange(min=1), default=None,
+              help="Sampled motions per roadmap edge (default: planner.max_samples).")
+@click.option("--explore", is_flag=True,
+              help="More effort after an exhausted plan: twice the motions per edge, and "
+                   "every proposal kind (supported pivots too) at every edge.")
 @click.option("--no-render", is_flag=True, help="Do not draw plan.png and plan.gif.")
 @click.option("-v", "--verbose", count=True, help="Log each edge's outcome.")
 @click.option("-q", "--quiet", is_flag=True, help="No progress display, warnings only.")
 @reports_errors
 def plan(file: str, out: str | None, seed: int | None, time_limit: float | None,
-         solver: str | None, full: bool, no_render: bool, verbose: int, quiet: bool) -> None:
+         solver: str | None, full: bool, max_samples: int | None, explore: bool,
+         no_render: bool, verbose: int, quiet: bool) -> None:
     """Plan the scenario FILE and write OUT/NAME/plan.json (+ plan.png, plan.gif).
 
-    Exit 0 when solved, 1 when there is no plan, 2 on bad input."""
+    Exit 0 when solved, 1 when there is no plan (no_path, infeasible, exhausted, timeout),
+    2 on bad input."""
     setup_logging(-1 if quiet else verbose)
     scenario = load_scenario(file)
     options = scenario.planner.with_overrides(seed=seed, time_limit=time_limit, solver=solver,
-                                              incremental=False if full else None)
+                                              incremental=False if full else None,
+                                              max_samples=max_samples)
+    options = options.explored() if explore else options
     folder = output_dir(out, scenario.name)
     outcome = _plan_with_progress(scenario, options, folder, not no_render, quiet)
     result = outcome.plan
@@ -81,6 +90,8 @@ def summary(result: Plan, path: Path, verified: bool) -> str:
 def _explored(stats: PlanStats) -> str:
     """What the search tried before giving up (issue 6: a failure says why)."""
     search = stats.search
+    if search is None and stats.roadmap is None:  # infeasible: proven before the search
+        return "explored: nothing (proven before the roadmap and the search)"
     if search is None:  # no_path: the roadmap alone decided
         nodes = 0 if stats.roadmap is None else stats.roadmap.nodes
         return f"explored: the roadmap only ({nodes} regions)"

@@ -6,7 +6,8 @@ that touches the environment (2-3), then random motions through a sampled interm
 pose. An edge that turns an object touching nothing (sagittal plane) first tries
 supported pivots (0-3): turning it in the air needs a grasp that carries its whole weight
 by friction, while the paper's unpeg tasks pivot "with respect to one of the vertices of
-the hole". Every proposal is collision-checked; the contact optimisation decides whether
+the hole". With ``every_proposal`` (``--explore``) every other edge tries the supported
+pivots too, after the straight line and the pivot. Every proposal is collision-checked; the contact optimisation decides whether
 it can be executed.
 """
 
@@ -34,6 +35,7 @@ from vimiqp.scenario import Scenario
 
 _TRIES = ("straight", "pivot")
 _AIRBORNE_TRIES = ("support0", "support1", "straight", "pivot")
+_EVERY_TRY = ("straight", "pivot", "support0", "support1")  # --explore, on any other edge
 
 
 @dataclass(frozen=True)
@@ -92,7 +94,9 @@ def _try_order(edge: Edge, current: Pose3) -> tuple[str, ...]:
     turning = abs(_theta(edge) - current[2]) > 1e-9 and edge.scenario.plane == "sagittal"
     airborne = turning and not contact_vertices(edge.free, edge.scenario.object, current,
                                                 edge.options.contact_tolerance)
-    return _AIRBORNE_TRIES if airborne else _TRIES
+    if airborne:
+        return _AIRBORNE_TRIES
+    return _EVERY_TRY if edge.options.every_proposal else _TRIES
 
 
 def _theta(edge: Edge) -> float:

@@ -13,8 +13,8 @@ from typing import Literal
 from vimiqp.planfile.stats import PlanStats
 
 FORMAT = "vimiqp.plan/1"
-Status = Literal["solved", "no_path", "infeasible", "timeout"]
-STATUSES: tuple[str, ...] = ("solved", "no_path", "infeasible", "timeout")
+Status = Literal["solved", "no_path", "infeasible", "exhausted", "timeout"]
+STATUSES: tuple[str, ...] = ("solved", "no_path", "infeasible", "exhausted", "timeout")
 Vec = tuple[float, float]
 
 

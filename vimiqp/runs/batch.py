@@ -38,7 +38,8 @@ from vimiqp.scenario.reader import load_scenario
 log = logging.getLogger(__name__)
 
 SUMMARY_FORMAT = "vimiqp.batch/1"
-ROW_STATUSES = ("solved", "no_path", "infeasible", "timeout", "error", "bad_input")
+ROW_STATUSES = ("solved", "no_path", "infeasible", "exhausted", "timeout", "error",
+                "bad_input")
 CSV_COLUMNS = ("scenario", "file", "status", "time_s", "steps", "cto_calls", "gap",
                "objective", "verified", "message", "plan")
 Event = dict[str, Any]
@@ -52,7 +53,8 @@ class BatchJob:
 
     ``time_limit`` is seconds for the whole plan; ``out`` the folder that gets NAME/, or,
     with ``out_is_folder``, the folder of the plan itself. ``goal`` (m, m, rad) replaces
-    the scenario's goal; ``overrides`` are further planner options (name, value)."""
+    the scenario's goal; ``overrides`` are further planner options (name, value); ``explore``
+doubles the motions per edge and turns on every proposal kind."""
 
     file: str
     out: str = "outputs"
@@ -64,6 +66,7 @@ class BatchJob:
     goal: tuple[float, float, float] | None = None
     overrides: tuple[tuple[str, Any], ...] = ()
     out_is_folder: bool = False
+    explore: bool = False  # PlannerOptions.explored(), after the overrides
 
     def folder(self, name: str) -> Path:
         """Where the plan of scenario ``name`` goes."""
@@ -134,9 +137,10 @@ def job_inputs(job: BatchJob, scenario: Scenario) -> tuple[Scenario, PlannerOpti
     """The job's scenario (with the job's goal, if it gives one) and planner options."""
     if job.goal is not None:
         scenario = dataclasses.replace(scenario, goal=Pose(*job.goal))
-    return scenario, scenario.planner.with_overrides(
+    options = scenario.planner.with_overrides(
         seed=job.seed, time_limit=job.time_limit, solver=job.solver,
         incremental=job.incremental, **dict(job.overrides))
+    return scenario, options.explored() if job.explore else options
 
 
 def one_line(exc: BaseException) -> str:

@@ -3,7 +3,9 @@ backtracking, sampling object motions (Sec. IV-B) and checking each with the con
 optimisation (Sec. IV-C).
 
 The search is a pure function with local state: nothing is written onto the roadmap.
-Infeasible and time-limit are results (the plan's status), never exceptions.
+No path, infeasible (proven by ``vimiqp.search.proofs`` before the search), exhausted
+(the sampling budget ran out: no proof) and time-limit are results (the plan's status),
+never exceptions.
 """
 
 from __future__ import annotations
@@ -31,7 +33,9 @@ from vimiqp.roadmap import (
     value_iteration,
 )
 from vimiqp.scenario import Scenario
+from vimiqp.search.proofs import disprove
 from vimiqp.search.trajectory import Trajectory, plan_from_trajectory
+from vimiqp.search.verdicts import exhausted_message, rejections
 
 log = logging.getLogger(__name__)
 Progress = Callable[[dict[str, Any]], None]
@@ -76,6 +80,7 @@ class _Search:
     edges_tried: int = 0
     samples_tried: int = 0
     final: CtoResult | None = None
+    last_status: str = ""  # how the last rejected contact call ended (plan_contacts)
 
     def graph(self) -> tuple[Roadmap, RoadmapValues]:
         """The roadmap and its values (only the forward pass asks, and ``plan`` sets them)."""
@@ -91,10 +96,15 @@ class _Search:
 
 def plan(scenario: Scenario, options: PlannerOptions | None = None,
          rng: np.random.Generator | None = None, progress: Progress | None = None) -> Plan:
-    """Plan ``scenario``; the plan's status says solved, no_path, infeasible or timeout."""
+    """Plan ``scenario``; the plan's status says solved, no_path, infeasible (proven),
+    exhausted (no proof) or timeout."""
     options = options or scenario.planner
     rng = rng if rng is not None else np.random.default_rng(options.seed)
     start = time.perf_counter()
+    disproof = disprove(scenario, options, options.time_limit)
+    if disproof is not None:
+        stats = PlanStats(planning_time_s=time.perf_counter() - start)
+        return plan_from_trajectory(scenario, None, "infeasible", disproof.message, stats, ())
     roadmap = build_roadmap(scenario, options)
     values = value_iteration(roadmap)
     roadmap_stats = RoadmapStats(nodes=len(roadmap.regions), edges=len(roadmap.edges),
@@ -118,8 +128,10 @@ def plan_contacts(scenario: Scenario, legs: list[np.ndarray],
     how the object should move. ``legs`` are consecutive pieces of the trajectory (K x 3
     poses each, world frame, metres and radians, the start pose excluded), each checked
     as the search checks one sampled motion (incremental windows and chunks); the last
-    one gets the final cost unless ``final_cost`` is False. The plan is solved, or
-    infeasible at the first leg that fails, or timeout."""
+    one gets the final cost unless ``final_cost`` is False. The plan is solved, or at the
+    first leg that fails infeasible (its last contact call was proven infeasible, given the
+    contacts already fixed before it) or exhausted (a work limit or an inexact solution:
+    no proof), or timeout."""
     options = options or scenario.planner
     start = time.perf_counter()
     search = _Search(scenario, options, None, None,
@@ -132,12 +144,22 @@ def plan_contacts(scenario: Scenario, legs: list[np.ndarray],
             length = len(search.trajectory)
             search.trajectory.extend(np.asarray(leg, dtype=float).reshape(-1, 3))
             if not _check_contacts(search, length, goal=final_cost and k == len(legs) - 1):
-                status, message = "infeasible", f"leg {k} (steps {length}..) has no contacts"
+                status, message = _leg_verdict(search, k, length)
                 break
     except _OutOfTime:
         status, message = "timeout", f"time limit of {options.time_limit:g} s reached"
     stats = _search_stats(search, time.perf_counter() - start)
     return plan_from_trajectory(scenario, search.trajectory, status, message, stats, ())
+
+
+def _leg_verdict(search: _Search, k: int, length: int) -> tuple[str, str]:
+    """infeasible when the leg's last contact call proved it so, else exhausted."""
+    leg = f"leg {k} (steps {length}..)"
+    if search.last_status == "infeasible":
+        return "infeasible", (f"{leg} has no contacts: the contact optimisation proved it "
+                              "infeasible, given the contacts fixed before it")
+    return "exhausted", (f"{leg}: no contacts found, none proven impossible (the contact "
+                         f"optimisation ended {search.last_status or 'without a solution'})")
 
 
 def _run(search: _Search) -> tuple[str, str, tuple[int, ...]]:
@@ -158,13 +180,14 @@ def _run(search: _Search) -> tuple[str, str, tuple[int, ...]]:
     except _OutOfTime:
         return "timeout", f"time limit of {search.options.time_limit:g} s reached; " + \
             _explored(search), tuple(f.region for f in stack)
-    return "infeasible", "every edge out of the start region failed; " + _explored(search), ()
+    return "exhausted", exhausted_message(search.edges_tried, search.samples_tried,
+                                          search.cto_calls, search.failures,
+                                          search.options.max_samples), ()
 
 
 def _explored(search: _Search) -> str:
-    reasons = ", ".join(f"{k}: {v}" for k, v in sorted(search.failures.items())) or "none"
     return (f"tried {search.edges_tried} edges and {search.samples_tried} sampled motions "
-            f"(rejected by {reasons})")
+            f"(rejected by {rejections(search.failures)})")
 
 
 def _expand(search: _Search, stack: list[_Frame]) -> _Frame | None:
@@ -281,9 +304,11 @@ def _solve_range(search: _Search, first: int, stop: int, cost: bool) -> bool:
             log.debug("final cost solve not exact; solving for feasibility instead")
             return _solve_range(search, first, stop, cost=False)
         search.failures["contact optimisation inexact"] += 1
+        search.last_status = "inexact"
         return False
     if result.status != "feasible" or result.solution is None:
         search.failures["contact optimisation " + result.status] += 1
+        search.last_status = result.status
         return False
     search.trajectory.store(problem, result.solution, offset)
     if cost:

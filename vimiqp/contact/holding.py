@@ -1,0 +1,154 @@
+"""Can the object be held at rest at one pose? A small, sound LP (issue #20).
+
+At rest (zero velocity and acceleration, plan-format rule 5 with the object at rest
+before step 0) the forces on the object must balance gravity and their torques about the
+centre of mass must vanish. The forces allowed are those of plan-format rules 3-4:
+
+- ``fingers.count`` fingers, each on some object facet, in the facet's Coulomb cone
+  (``friction.finger``), of norm at most ``fingers.max_force`` (N);
+- an environment force at each environment contact of the pose, in its Coulomb cone
+  (``friction.environment``), of unbounded normal force.
+
+The LP relaxes this so that it contains every true solution (so that an infeasible LP is
+a proof, never a guess):
+
+- any facet may take fingers (even one flush with a wall);
+- a finger force at any point of a facet is a convex combination of the same force applied
+  at the facet's two ends, so each facet gets two cone forces, one at each end;
+- the finger norms are bounded through their normal components: a cone force ``f`` on a
+  facet with unit normal ``n`` has ``n . f <= |f| <= max_force``, so the normal components
+  of all finger forces sum to at most ``count * max_force`` (plus a relative margin of
+  1e-3, against the LP's tolerances);
+- the environment contacts are those the contact optimisation sees (within
+  ``contact_tolerance``, looser than the format's 1e-4 m), plus, where an object vertex
+  touches an environment corner, cones about the object's two facet normals there.
+
+Frames: world frame, metres, newtons; torques (N m) about the centre of mass. In the
+traversal plane gravity is out of the plane (table friction is not needed to stay still),
+so every pose is held at rest by zero forces.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pyomo.environ as pyo
+
+from vimiqp.contact.environment import detect_contacts, protruding_corners
+from vimiqp.contact.kinematics import body_points_world
+from vimiqp.options import PlannerOptions
+from vimiqp.scenario import Scenario
+from vimiqp.solver import SolverSession
+
+MARGIN = 1e-3  # relative slack on the finger bound: a proof must survive LP tolerances
+
+
+@dataclass(frozen=True)
+class Wrench:
+    """A cone of forces applied at one world point: its generating rays (N per unit)."""
+
+    point: tuple[float, float]
+    rays: tuple[tuple[float, float], ...]
+
+
+@dataclass(frozen=True)
+class Holding:
+    """The verdict at one pose: ``held`` False only if the LP proved it infeasible.
+    ``status`` is the LP's solver status; ``contacts`` the environment contacts used."""
+
+    held: bool
+    status: str
+    contacts: int
+
+
+def finger_wrenches(scenario: Scenario, pose: np.ndarray) -> list[Wrench]:
+    """Each facet's finger cone, once at each end of the facet (world frame)."""
+    mu = scenario.friction.finger
+    world = body_points_world(np.asarray(scenario.object.vertices, dtype=float),
+                              pose[None, :])[0]
+    out = []
+    for k in range(len(world)):
+        a, b = world[k], world[(k + 1) % len(world)]
+        tangent = (b - a) / np.linalg.norm(b - a)
+        normal = np.array([-tangent[1], tangent[0]])  # inward normal of a CCW facet
+        rays = (tuple(normal + mu * tangent), tuple(normal - mu * tangent))
+        out += [Wrench(tuple(a), rays), Wrench(tuple(b), rays)]  # type: ignore[arg-type]
+    return out
+
+
+def environment_wrenches(scenario: Scenario, pose: np.ndarray,
+                         options: PlannerOptions) -> list[Wrench]:
+    """The environment contacts at ``pose`` at rest (full cones), made generous at
+    vertex-on-corner contacts (the object's facet normals there as well)."""
+    found = detect_contacts(scenario, pose[None, :], options.dt, options.contact_tolerance,
+                            options.slip_speed)
+    out = [Wrench(c.point, c.rays) for c in found]
+    return out + _vertex_corner_wrenches(scenario, pose, options.contact_tolerance)
+
+
+def _vertex_corner_wrenches(scenario: Scenario, pose: np.ndarray,
+                            tolerance: float) -> list[Wrench]:
+    mu = scenario.friction.environment
+    world = body_points_world(np.asarray(scenario.object.vertices, dtype=float),
+                              pose[None, :])[0]
+    n = len(world)
+    out = []
+    for corner in protruding_corners(scenario):
+        for v in range(n):
+            if np.linalg.norm(world[v] - corner) > tolerance:
+                continue
+            for a, b in ((world[v - 1], world[v]), (world[v], world[(v + 1) % n])):
+                t = (b - a) / np.linalg.norm(b - a)
+                normal = np.array([-t[1], t[0]])
+                rays = (tuple(normal + mu * t), tuple(normal - mu * t))
+                out.append(Wrench(tuple(world[v]), rays))  # type: ignore[arg-type]
+    return out
+
+
+def holding_at_rest(scenario: Scenario, pose: tuple[float, float, float],
+                    options: PlannerOptions, time_limit: float = 10.0) -> Holding:
+    """Solve the holding LP at ``pose`` (x, y, theta; m, rad, world frame)."""
+    p = np.asarray(pose, dtype=float)
+    fingers = finger_wrenches(scenario, p)
+    env = environment_wrenches(scenario, p, options)
+    model = _holding_model(scenario, p, fingers, env)
+    outcome = SolverSession(model, options.solver, options.mip_node_limit).solve(time_limit)
+    return Holding(held=outcome.status != "infeasible", status=outcome.status,
+                   contacts=len(env))
+
+
+def _holding_model(scenario: Scenario, pose: np.ndarray, fingers: list[Wrench],
+                   env: list[Wrench]) -> pyo.ConcreteModel:
+    """Force and torque balance at rest over cone weights (all >= 0)."""
+    shape = scenario.object
+    com = body_points_world(np.asarray([shape.com], dtype=float), pose[None, :])[0, 0]
+    wrenches = fingers + env
+    m = pyo.ConcreteModel()
+    index = [(w, r) for w, wrench in enumerate(wrenches) for r in range(len(wrench.rays))]
+    m.lam = pyo.Var(index, domain=pyo.NonNegativeReals)
+    weight = tuple(-shape.mass * g for g in scenario.gravity)  # forces must supply -m g
+
+    def component(k: int) -> pyo.Expression:
+        return sum(m.lam[w, r] * wrenches[w].rays[r][k] for w, r in index)
+
+    m.force_x = pyo.Constraint(expr=component(0) == weight[0])
+    m.force_y = pyo.Constraint(expr=component(1) == weight[1])
+    m.torque = pyo.Constraint(expr=sum(
+        m.lam[w, r] * _cross(np.subtract(wrenches[w].point, com), wrenches[w].rays[r])
+        for w, r in index) == 0)
+    bound = scenario.fingers.count * scenario.fingers.max_force * (1 + MARGIN)
+    finger_weights = [m.lam[w, r] for w, r in index if w < len(fingers)]
+    m.finger_bound = pyo.Constraint(expr=sum(finger_weights) <= bound)
+    m.objective = pyo.Objective(expr=0.0)
+    return m
+
+
+def _cross(a: np.ndarray, b: tuple[float, float]) -> float:
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
+def weight(scenario: Scenario) -> float:
+    """The object's in-plane weight (N): m |g|."""
+    return scenario.object.mass * math.hypot(*scenario.gravity)
