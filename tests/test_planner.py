@@ -65,12 +65,13 @@ def test_gap_too_narrow_at_every_angle_is_no_path() -> None:
     assert "slice" in result.message and not result.steps
 
 
-def test_too_heavy_for_the_fingers_is_infeasible() -> None:
-    """Two fingers of 10 N cannot push a 50 kg block against floor friction (49 N)."""
+def test_too_heavy_for_the_fingers_is_exhausted() -> None:
+    """Two fingers of 10 N cannot push a 50 kg block against floor friction (49 N); the
+    search rejects every motion, but proves nothing (the block rests on the floor)."""
     heavy = dataclasses.replace(_slide(mass=50.0, time_limit=60.0, max_samples=2),
                                 fingers=Fingers(2, 10.0))
     result = plan(heavy, heavy.planner, np.random.default_rng(0))
-    assert result.status == "infeasible"
+    assert result.status == "exhausted"
     search = result.stats.search
     assert search is not None and "contact optimisation infeasible" in search.rejections
 

@@ -133,7 +133,7 @@ def test_no_path_names_the_slices_in_file_and_summary(tmp_path: Path) -> None:
     assert "no_path" in result.stdout and "slice" in result.stderr
 
 
-def test_infeasible_counts_rejections_per_reason(tmp_path: Path) -> None:
+def test_exhausted_counts_rejections_per_reason(tmp_path: Path) -> None:
     """A 50 kg block against floor friction (49 N) and two 10 N fingers: every motion is
     rejected by the contact optimisation, and both the file and the summary say so."""
     file = _scenario_file(tmp_path, "heavy", "[[-1, 0], [1, 0], [1, 1], [-1, 1]]",
@@ -141,7 +141,7 @@ def test_infeasible_counts_rejections_per_reason(tmp_path: Path) -> None:
     result = CliRunner().invoke(cli, ["plan", file, "--out", str(tmp_path), "--no-render"])
     assert result.exit_code == 1
     written = json.loads((tmp_path / "heavy" / "plan.json").read_text())
-    assert written["status"] == "infeasible"
+    assert written["status"] == "exhausted"
     stats = written["stats"]
     assert stats["rejections"].get("contact optimisation infeasible", 0) >= 1
     assert stats["edges_tried"] >= 1 and stats["samples_tried"] >= stats["edges_tried"]

@@ -74,7 +74,7 @@ def finger_wrenches(scenario: Scenario, pose: np.ndarray) -> list[Wrench]:
         tangent = (b - a) / np.linalg.norm(b - a)
         normal = np.array([-tangent[1], tangent[0]])  # inward normal of a CCW facet
         rays = (tuple(normal + mu * tangent), tuple(normal - mu * tangent))
-        out += [Wrench(tuple(a), rays), Wrench(tuple(b), rays)]  # type: ignore[arg-type]
+        out += [Wrench(tuple(a), rays), Wrench(tuple(b), rays)]
     return out
 
 
@@ -103,7 +103,7 @@ def _vertex_corner_wrenches(scenario: Scenario, pose: np.ndarray,
                 t = (b - a) / np.linalg.norm(b - a)
                 normal = np.array([-t[1], t[0]])
                 rays = (tuple(normal + mu * t), tuple(normal - mu * t))
-                out.append(Wrench(tuple(world[v]), rays))  # type: ignore[arg-type]
+                out.append(Wrench(tuple(world[v]), rays))
     return out
 
 

@@ -7,8 +7,8 @@ pose. An edge that turns an object touching nothing (sagittal plane) first tries
 supported pivots (0-3): turning it in the air needs a grasp that carries its whole weight
 by friction, while the paper's unpeg tasks pivot "with respect to one of the vertices of
 the hole". With ``every_proposal`` (``--explore``) every other edge tries the supported
-pivots too, after the straight line and the pivot. Every proposal is collision-checked; the contact optimisation decides whether
-it can be executed.
+pivots too, after the straight line and the pivot. Every proposal is collision-checked;
+the contact optimisation decides whether it can be executed.
 """
 
 from __future__ import annotations
