@@ -12,6 +12,7 @@ import pytest
 from click.testing import CliRunner
 
 from vimiqp.cli.main import cli
+from vimiqp.planfile import read_plan
 from vimiqp.scenario import Environment, Fingers, ObjectShape, Pose, Scenario
 from vimiqp.search.forward import plan
 
@@ -107,6 +108,9 @@ def test_cli_exhausted_exits_1_and_names_the_remedies(tmp_path: Path, flags: lis
     assert written["status"] == "exhausted"
     assert written["stats"]["samples_tried"] == (2 if "--explore" in flags else 1)
     assert "--explore" in written["message"] and "exhausted" in result.stdout
+    assert read_plan(tmp_path / "tip" / "plan.json").status == "exhausted"
+    verified = CliRunner().invoke(cli, ["verify", str(tmp_path / "tip" / "plan.json")])
+    assert verified.exit_code == 0  # consistent: an unsolved plan carries no steps
 
 
 def test_cli_batch_counts_exhausted_separately(tmp_path: Path) -> None:
