@@ -76,3 +76,13 @@ def test_disprove_names_the_goal_pose() -> None:
     scenario = dataclasses.replace(_square(10.0), goal=Pose(*AIR))
     found = disprove(scenario, scenario.planner)
     assert found is not None and found.which == "goal" and found.pose == Pose(*AIR)
+
+
+def test_a_square_balanced_on_a_pillar_corner_needs_no_finger() -> None:
+    """10 kg at 45 degrees, its lowest vertex on the top corner of a pillar, its centre of
+    mass straight above: the corner's normal force carries it (no torque), zero fingers."""
+    pillar = ((-0.05, 0.0), (0.05, 0.0), (0.05, 0.3), (-0.05, 0.3))
+    scenario = dataclasses.replace(_square(10.0, count=1, force=0.0),
+                                   environment=Environment(BOX.boundary, (pillar,)))
+    assert _held(scenario, (0.05, 0.3 + 0.1 * 2**0.5, 0.785398163397448))
+    assert not _held(scenario, (0.05, 0.3 + 0.1 * 2**0.5 + 0.01, 0.785398163397448))

@@ -20,8 +20,11 @@ a proof, never a guess):
   of all finger forces sum to at most ``count * max_force`` (plus a relative margin of
   1e-3, against the LP's tolerances);
 - the environment contacts are those the contact optimisation sees (within
-  ``contact_tolerance``, looser than the format's 1e-4 m), plus, where an object vertex
-  touches an environment corner, cones about the object's two facet normals there.
+  ``contact_tolerance``, never less than the format's 1e-4 m), plus, where an object vertex
+  touches an environment corner, the cones about the normals of the object's two facets
+  and of the environment's two edges there (a normal between two of them gives a cone
+  inside the cone of theirs, so every normal rule 4 allows at a vertex-vertex contact is
+  covered).
 
 Frames: world frame, metres, newtons; torques (N m) about the centre of mass. In the
 traversal plane gravity is out of the plane (table friction is not needed to stay still),
@@ -36,13 +39,14 @@ from dataclasses import dataclass
 import numpy as np
 import pyomo.environ as pyo
 
-from vimiqp.contact.environment import detect_contacts, protruding_corners
+from vimiqp.contact.environment import detect_contacts, environment_edges, protruding_corners
 from vimiqp.contact.kinematics import body_points_world
 from vimiqp.options import PlannerOptions
 from vimiqp.scenario import Scenario
 from vimiqp.solver import SolverSession
 
 MARGIN = 1e-3  # relative slack on the finger bound: a proof must survive LP tolerances
+FORMAT_TOUCH = 1e-4  # m: plan-format rule 4, an environment force within this of both outlines
 
 
 @dataclass(frozen=True)
@@ -71,9 +75,7 @@ def finger_wrenches(scenario: Scenario, pose: np.ndarray) -> list[Wrench]:
     out = []
     for k in range(len(world)):
         a, b = world[k], world[(k + 1) % len(world)]
-        tangent = (b - a) / np.linalg.norm(b - a)
-        normal = np.array([-tangent[1], tangent[0]])  # inward normal of a CCW facet
-        rays = (tuple(normal + mu * tangent), tuple(normal - mu * tangent))
+        rays = _cone(_inward(a, b), mu)
         out += [Wrench(tuple(a), rays), Wrench(tuple(b), rays)]
     return out
 
@@ -82,10 +84,10 @@ def environment_wrenches(scenario: Scenario, pose: np.ndarray,
                          options: PlannerOptions) -> list[Wrench]:
     """The environment contacts at ``pose`` at rest (full cones), made generous at
     vertex-on-corner contacts (the object's facet normals there as well)."""
-    found = detect_contacts(scenario, pose[None, :], options.dt, options.contact_tolerance,
-                            options.slip_speed)
+    tolerance = max(options.contact_tolerance, FORMAT_TOUCH)
+    found = detect_contacts(scenario, pose[None, :], options.dt, tolerance, options.slip_speed)
     out = [Wrench(c.point, c.rays) for c in found]
-    return out + _vertex_corner_wrenches(scenario, pose, options.contact_tolerance)
+    return out + _vertex_corner_wrenches(scenario, pose, tolerance)
 
 
 def _vertex_corner_wrenches(scenario: Scenario, pose: np.ndarray,
@@ -99,12 +101,23 @@ def _vertex_corner_wrenches(scenario: Scenario, pose: np.ndarray,
         for v in range(n):
             if np.linalg.norm(world[v] - corner) > tolerance:
                 continue
-            for a, b in ((world[v - 1], world[v]), (world[v], world[(v + 1) % n])):
-                t = (b - a) / np.linalg.norm(b - a)
-                normal = np.array([-t[1], t[0]])
-                rays = (tuple(normal + mu * t), tuple(normal - mu * t))
-                out.append(Wrench(tuple(world[v]), rays))
+            normals = [_inward(world[v - 1], world[v]), _inward(world[v], world[(v + 1) % n])]
+            normals += [nrm for a, b, nrm in environment_edges(scenario)
+                        if min(np.linalg.norm(a - corner), np.linalg.norm(b - corner)) < 1e-12]
+            out += [Wrench(tuple(world[v]), _cone(nrm, mu)) for nrm in normals]
     return out
+
+
+def _inward(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The unit inward normal of the CCW object facet a -> b."""
+    t = (b - a) / np.linalg.norm(b - a)
+    return np.array([-t[1], t[0]])
+
+
+def _cone(normal: np.ndarray, mu: float) -> tuple[tuple[float, float], ...]:
+    """The two edge rays of the Coulomb cone about ``normal``, n +- mu t (unit normal part)."""
+    tangent = np.array([normal[1], -normal[0]])
+    return (tuple(normal + mu * tangent), tuple(normal - mu * tangent))
 
 
 def holding_at_rest(scenario: Scenario, pose: tuple[float, float, float],
