@@ -26,12 +26,22 @@ class ScenarioError(VimiqpError):
         super().__init__(f"{where}: {key}: {problem}")
 
 
+class OptionsError(VimiqpError, ValueError):
+    """A planner option is out of its range (``planner.NAME: expected ... (got ...)``).
+
+    Also a ``ValueError``, since a bad value is what it is."""
+
+
 class PlanFileError(VimiqpError):
     """A plan file is malformed (not `vimiqp.plan/1`)."""
 
 
 class MotionFileError(VimiqpError):
     """A motion file for ``vimiqp contacts`` is malformed (``FILE:LINE: what is wrong``)."""
+
+
+class OutputError(VimiqpError):
+    """An output folder or file cannot be written (``FOLDER: what is wrong``)."""
 
 
 class GeometryError(VimiqpError):

@@ -10,7 +10,16 @@ import click
 from rich.live import Live
 from rich.text import Text
 
-from vimiqp.cli.common import EXIT_NO_PLAN, fail, output_dir, reports_errors, setup_logging, stderr
+from vimiqp.cli.common import (
+    EXIT_NO_PLAN,
+    SECONDS,
+    SEED,
+    fail,
+    output_dir,
+    reports_errors,
+    setup_logging,
+    stderr,
+)
 from vimiqp.planfile import Plan, PlanStats, SearchStats
 from vimiqp.runs.pipeline import PlanOutcome, plan_to_folder
 from vimiqp.scenario.reader import load_scenario
@@ -19,8 +28,8 @@ from vimiqp.scenario.reader import load_scenario
 @click.command("plan")
 @click.argument("file", type=click.Path(dir_okay=False))
 @click.option("--out", default=None, help="Output folder (default: outputs); writes OUT/NAME/.")
-@click.option("--seed", type=int, default=None, help="Random seed (default: planner.seed).")
-@click.option("--time-limit", type=click.FloatRange(min=0, min_open=True), default=None,
+@click.option("--seed", type=SEED, default=None, help="Random seed (default: planner.seed).")
+@click.option("--time-limit", type=SECONDS, default=None,
               help="Seconds for the whole plan (default: planner.time_limit).")
 @click.option("--solver", default=None, help="MILP solver (default: highs).")
 @click.option("--full", is_flag=True,
@@ -41,6 +50,7 @@ def plan(file: str, out: str | None, seed: int | None, time_limit: float | None,
 
     Exit 0 when solved, 1 when there is no plan (no_path, infeasible, exhausted, timeout),
     2 on bad input."""
+    started = time.perf_counter()  # the time limit counts the reading and pyomo's import too
     setup_logging(-1 if quiet else verbose)
     scenario = load_scenario(file)
     options = scenario.planner.with_overrides(seed=seed, time_limit=time_limit, solver=solver,
@@ -48,25 +58,24 @@ def plan(file: str, out: str | None, seed: int | None, time_limit: float | None,
                                               max_samples=max_samples)
     options = options.explored() if explore else options
     folder = output_dir(out, scenario.name)
-    outcome = _plan_with_progress(scenario, options, folder, not no_render, quiet)
+    outcome = _plan_with_progress(scenario, options, folder, not no_render, quiet, started)
     result = outcome.plan
     click.echo(summary(result, outcome.path, outcome.verification.passed))
-    if result.status != "solved":
-        fail(f"{scenario.name}: {result.status}: {result.message}", EXIT_NO_PLAN)
+    if not outcome.solved:
+        fail(f"{scenario.name}: {outcome.failure}", EXIT_NO_PLAN)
 
 
 def _plan_with_progress(scenario: Any, options: Any, folder: Path, render: bool,
-                        quiet: bool) -> PlanOutcome:
+                        quiet: bool, started: float) -> PlanOutcome:
     if quiet or not stderr.is_terminal:
-        return plan_to_folder(scenario, options, folder, render)
-    started = time.perf_counter()
+        return plan_to_folder(scenario, options, folder, render, started_at=started)
     with Live(Text("planning ..."), console=stderr, transient=True) as live:
         def progress(event: dict[str, Any]) -> None:
             live.update(Text(
                 f"{scenario.name}: region {event['region']}  steps {event['steps']}  "
                 f"edges tried {event['edges_tried']}  contact calls {event['cto_calls']}  "
                 f"{time.perf_counter() - started:.1f} s"))
-        return plan_to_folder(scenario, options, folder, render, progress)
+        return plan_to_folder(scenario, options, folder, render, progress, started)
 
 
 def summary(result: Plan, path: Path, verified: bool) -> str:
@@ -75,7 +84,7 @@ def summary(result: Plan, path: Path, verified: bool) -> str:
     search = stats.search or SearchStats()
     gap = None if search.final_cto is None else search.final_cto.gap
     lines = [
-        f"{result.scenario}: {result.status} in {stats.planning_time_s or 0:.2f} s",
+        f"{result.scenario}: {_verdict(result, verified)} in {stats.planning_time_s or 0:.2f} s",
         f"  steps {len(result.steps)}, region path {len(result.node_path)}, "
         f"contact calls {search.cto_calls}, final gap "
         + ("-" if gap is None else f"{gap:.2e}"),
@@ -85,6 +94,11 @@ def summary(result: Plan, path: Path, verified: bool) -> str:
     if result.status != "solved":
         lines.insert(2, "  " + _explored(stats))
     return "\n".join(lines)
+
+
+def _verdict(result: Plan, verified: bool) -> str:
+    """The plan's status, except that a found plan failing verification is not solved."""
+    return "unverified" if result.status == "solved" and not verified else result.status
 
 
 def _explored(stats: PlanStats) -> str:

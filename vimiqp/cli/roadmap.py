@@ -9,7 +9,6 @@ from typing import Any
 import click
 
 from vimiqp.cli.common import EXIT_NO_PLAN, fail, output_dir, reports_errors
-from vimiqp.render.roadmap import draw_roadmap
 from vimiqp.roadmap import Roadmap, RoadmapValues, best_region_path, build_roadmap, value_iteration
 from vimiqp.scenario.reader import load_scenario
 
@@ -25,7 +24,10 @@ def roadmap(file: str, as_json: bool, out: str | None) -> None:
     scenario = load_scenario(file)
     graph = build_roadmap(scenario, scenario.planner)
     values = value_iteration(graph)
-    picture = draw_roadmap(scenario, graph, values, output_dir(out, scenario.name) / "roadmap.png")
+    folder = output_dir(out, scenario.name, ("roadmap.png",))
+    from vimiqp.render.roadmap import draw_roadmap  # matplotlib: ~1.4 s, only when drawing
+
+    picture = draw_roadmap(scenario, graph, values, folder / "roadmap.png")
     summary = _summary(scenario.name, graph, values) | {"picture": str(picture)}
     click.echo(json.dumps(summary, indent=2) if as_json else _text(summary))
     if not values.reachable:

@@ -6,7 +6,7 @@ Reading checks every key the format requires and raises PlanFileError naming it.
 from __future__ import annotations
 
 import json
-import math
+import reprlib
 from pathlib import Path
 from typing import Any
 
@@ -23,6 +23,11 @@ from vimiqp.planfile.model import (
     Vec,
 )
 from vimiqp.planfile.stats import stats_from_dict, stats_to_dict
+
+_SHORT = reprlib.Repr()  # for error messages: at most 3 levels, 6 items, 40 characters each
+_SHORT.maxlevel, _SHORT.maxlist, _SHORT.maxdict = 3, 6, 4
+_SHORT.maxstring = _SHORT.maxother = _SHORT.maxlong = 40
+MAX_MAGNITUDE = 1e9  # no number of a plan (m, rad, N, kg, s) is larger: beyond it is malformed
 
 
 def plan_to_dict(plan: Plan) -> dict[str, Any]:
@@ -89,9 +94,16 @@ def read_plan(path: str | Path) -> Plan:
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except OSError as exc:
-        raise PlanFileError(f"{path}: cannot be read ({exc.strerror})") from None
+        raise PlanFileError(f"{path}: <file>: cannot be read ({exc.strerror})") from None
+    except UnicodeDecodeError as exc:
+        raise PlanFileError(f"{path}: <file>: expected UTF-8 text (got the byte "
+                            f"0x{exc.object[exc.start]:02x} at offset {exc.start})") from None
     except json.JSONDecodeError as exc:
-        raise PlanFileError(f"{path}: not JSON: {exc.msg} at line {exc.lineno}") from None
+        raise PlanFileError(f"{path}: <json>: not JSON: {exc.msg} at line {exc.lineno}") from None
+    except RecursionError:
+        raise PlanFileError(f"{path}: <json>: nested too deeply for a plan") from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits
+        raise PlanFileError(f"{path}: <json>: not JSON: {exc}") from None
     return plan_from_dict(data, str(path))
 
 
@@ -130,10 +142,11 @@ def plan_from_dict(data: Any, source: str = "<plan>") -> Plan:
         friction_ground=None if ground is None else r.number(ground, "friction.ground"),
         start=r.pose(r.key(d, "start"), "start"),
         goal=r.pose(r.key(d, "goal"), "goal"),
-        steps=tuple(r.step(s, i) for i, s in enumerate(r.sequence(d.get("steps", []), "steps"))),
+        steps=tuple(r.step(s, i) for i, s in enumerate(r.sequence(r.key(d, "steps"), "steps"))),
         message=str(d.get("message", "")),
         stats=stats_from_dict(r.mapping(d.get("stats", {}), "stats")),
-        node_path=tuple(int(n) for n in r.sequence(d.get("node_path", []), "node_path")),
+        node_path=tuple(r.integer(n, f"node_path[{i}]")
+                        for i, n in enumerate(r.sequence(d.get("node_path", []), "node_path"))),
     )
 
 
@@ -144,14 +157,14 @@ class _Reader:
         self.source = source
 
     def bad(self, key: str, expected: str, got: Any) -> None:
-        shown = repr(got)
+        shown = _SHORT.repr(got)  # bounded: a deep or huge value is cut, not rendered
         if len(shown) > 60:
             shown = shown[:57] + "..."
         raise PlanFileError(f"{self.source}: {key}: expected {expected} (got {shown})")
 
     def key(self, d: dict[str, Any], name: str) -> Any:
         if name not in d:
-            raise PlanFileError(f"{self.source}: {name}: missing")
+            raise PlanFileError(f"{self.source}: {name}: missing (a required key)")
         return d[name]
 
     def mapping(self, value: Any, key: str) -> dict[str, Any]:
@@ -166,11 +179,16 @@ class _Reader:
 
     def number(self, value: Any, key: str, positive: bool = False) -> float:
         number = isinstance(value, int | float) and not isinstance(value, bool)
-        if not number or not math.isfinite(value):
-            self.bad(key, "a finite number", value)
+        if not number or not abs(value) <= MAX_MAGNITUDE:  # also false for NaN
+            self.bad(key, f"a finite number within +-{MAX_MAGNITUDE:g}", value)
         if positive and value <= 0:
             self.bad(key, "a positive number", value)
         return float(value)
+
+    def integer(self, value: Any, key: str) -> int:
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            self.bad(key, "a whole number, 0 or more", value)
+        return int(value)
 
     def vec(self, value: Any, key: str) -> Vec:
         seq = self.sequence(value, key)

@@ -30,14 +30,34 @@ class PlanOutcome:
     verification: Verification
     path: Path
 
+    @property
+    def solved(self) -> bool:
+        """A plan is solved only when the planner found it AND it passed verification."""
+        return self.plan.status == "solved" and self.verification.passed
+
+    @property
+    def failure(self) -> str:
+        """Which level failed and why ("" when solved): the planner's message, or the
+        verification's failed rules for a found plan that breaks them."""
+        if self.solved:
+            return ""
+        if self.plan.status == "solved":
+            return f"verification failed: {self.verification.failed_rules()}"
+        return f"{self.plan.status}: {self.plan.message}"
+
 
 def plan_to_folder(scenario: Scenario, options: PlannerOptions, folder: Path, render: bool,
-                   progress: Callable[[dict[str, Any]], None] | None = None) -> PlanOutcome:
+                   progress: Callable[[dict[str, Any]], None] | None = None,
+                   started_at: float | None = None) -> PlanOutcome:
     """Plan, verify, write ``folder/plan.json`` (atomically) and, if ``render``, the
-    storyboard ``plan.png`` and animation ``plan.gif`` (both atomic too)."""
+    storyboard ``plan.png`` and animation ``plan.gif`` (both atomic too).
+
+    The time limit counts from ``started_at`` (``time.perf_counter()``; default: now), so a
+    command can count its own start-up (importing pyomo takes about a second)."""
     from vimiqp.search.forward import plan as run_planner  # pyomo loads only when planning
 
-    result = run_planner(scenario, options, np.random.default_rng(options.seed), progress)
+    result = run_planner(scenario, options, np.random.default_rng(options.seed), progress,
+                         started_at)
     return finish_plan(result, scenario, folder, render)
 
 
@@ -47,6 +67,9 @@ def finish_plan(result: Plan, scenario: Scenario, folder: Path, render: bool) ->
     verification = verify_plan(result, scenario)
     stats = dataclasses.replace(result.stats, verification=verification_stats(verification))
     result = dataclasses.replace(result, stats=stats)
+    if result.status == "solved" and not verification.passed:  # never call it solved
+        result = dataclasses.replace(
+            result, message=f"verification failed: {verification.failed_rules()}")
     path = write_plan(result, folder / "plan.json")
     if render:
         from vimiqp.render.animation import draw_animation  # matplotlib only when drawing
