@@ -34,7 +34,7 @@ POSITIVE = ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rot
             "contact_tolerance", "slip_speed", "torque_tolerance")
 NON_NEGATIVE = ("touch_tolerance", "finger_radius", "p_inside", "p_edge", "facet_margin",
                 "finger_reach", "weight_force", "weight_acceleration", "weight_margin")
-FLAGS = ("pivot_samples", "exact_polish", "incremental")
+FLAGS = ("pivot_samples", "every_proposal", "exact_polish", "incremental")
 
 @dataclass(frozen=True)
 class PlannerOptions:
@@ -59,6 +59,7 @@ class PlannerOptions:
     max_step_translation: float = 0.1  # metres the object may move in one step
     max_step_rotation: float = math.radians(20.0)  # radians it may turn in one step
     pivot_samples: bool = True  # also try turning about a touching corner (tries 2-3)
+    every_proposal: bool = False  # --explore: every proposal kind at every edge (proposals.py)
     p_inside: float = 0.5  # p1 of Sec. IV-B: sample inside the region
     p_edge: float = 0.375  # p2: sample on an edge; the rest on a vertex
     # --- contact optimisation ---
@@ -117,6 +118,13 @@ class PlannerOptions:
         if unknown:
             raise OptionsError(f"unknown planner options: {sorted(unknown)}")
         return replace(self, **{k: v for k, v in changes.items() if v is not None})
+
+    def explored(self) -> PlannerOptions:
+        """``--explore``: twice the motions per edge (at most MAX_SAMPLES), and every proposal
+        kind at every edge (supported pivots after the straight line and the pivot;
+        proposals.py)."""
+        return replace(self, max_samples=min(2 * self.max_samples, MAX_SAMPLES),
+                       every_proposal=True)
 
     def slice_angles(self) -> tuple[float, ...]:
         """The regular orientation slices (radians), both ends of the range included."""
