@@ -105,7 +105,6 @@ class SolverSession:
     def _solve_highs(self, time_limit: float, rel_gap: float) -> _Ending:
         from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
 
-        self._drop_stale_hessian()
         # HiGHS compares time_limit with its run clock, which adds up over every run of
         # one Highs object: after a long master, the next LP would stop at once.
         highs = getattr(self._solver, "_solver_model", None)
@@ -141,21 +140,6 @@ class SolverSession:
     def _offer_start(self) -> None:
         """Hand the model's values to HiGHS as a MIP start at its next run."""
         self._solver.start_from = self.model
-
-    def _drop_stale_hessian(self) -> None:
-        """Clear HiGHS's Hessian when the active objective is linear. pyomo's persistent
-        HiGHS (6.10) passes a Hessian only when the new objective has quadratic terms, so
-        after a QP the next MILP master would silently keep the old squares."""
-        highs = getattr(self._solver, "_solver_model", None)
-        if highs is None or highs.getHessianNumNz() == 0:
-            return
-        if _objective(self.model).expr.polynomial_degree() in (0, 1):
-            import highspy  # present whenever a HiGHS model exists
-
-            dim = highs.getNumCol()
-            highs.passHessian(dim, 0, highspy.HessianFormat.kTriangular,
-                              np.zeros(dim, dtype=np.int32), np.zeros(0, dtype=np.int32),
-                              np.zeros(0, dtype=np.double))
 
     def _solve_legacy(self, time_limit: float, rel_gap: float) -> _Ending:
         nodes = self.node_limit
@@ -235,15 +219,19 @@ def _highs_with_start() -> type:
             return super()._solve()
 
         def _set_objective(self, obj: Any) -> None:
-            # pyomo 6.11 passes an empty Hessian with every linear objective (6.10 did
-            # not); HiGHS then drops its basis, so the next LP is presolved cold and ends
-            # at another optimal vertex of these degenerate LPs, and the plan changes
-            # (the corridor: 26 contact calls instead of 15; docs/performance.md). The
-            # pass is skipped when HiGHS holds no Hessian, as pyomo 6.10 did.
+            # A linear objective must leave HiGHS with no Hessian, and with its basis:
+            # - pyomo 6.10 passes a Hessian only for quadratic terms, so after a QP the
+            #   next MILP master would silently keep the old squares: cleared here;
+            # - pyomo 6.11 passes an empty Hessian with every linear objective, and HiGHS
+            #   then drops its basis, so the next LP is presolved cold and ends at another
+            #   optimal vertex of these degenerate LPs (the corridor: 26 contact calls
+            #   instead of 15; docs/performance.md): skipped when HiGHS holds none.
             highs = self._solver_model
-            degree = None if obj is None else obj.expr.polynomial_degree()
-            if highs is None or highs.getHessianNumNz() or degree not in (None, 0, 1):
+            if highs is None or (obj is not None and obj.expr.polynomial_degree() not in (0, 1)):
                 return super()._set_objective(obj)
+            if highs.getHessianNumNz():
+                super()._set_objective(obj)
+                return _clear_hessian(highs)
             highs.passHessian = _ignore
             try:
                 return super()._set_objective(obj)
@@ -286,6 +274,17 @@ def _highs_without_interrupts(base: Any) -> type:
             """Ignored: see ``_without_interrupt_callbacks``."""
 
     return HighsWithoutInterrupts
+
+
+def _clear_hessian(highs: Any) -> None:
+    """Remove HiGHS's Hessian (a no-op when it has none)."""
+    if highs.getHessianNumNz():
+        import highspy  # present whenever a HiGHS model exists
+
+        dim = highs.getNumCol()
+        highs.passHessian(dim, 0, highspy.HessianFormat.kTriangular,
+                          np.zeros(dim, dtype=np.int32), np.zeros(0, dtype=np.int32),
+                          np.zeros(0, dtype=np.double))
 
 
 def _ignore(*args: Any) -> None:
