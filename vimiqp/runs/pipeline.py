@@ -37,12 +37,12 @@ class PlanOutcome:
 
     @property
     def failure(self) -> str:
-        """Which level failed and why ("" when solved): the planner's message, or the
-        verification's failed rules for a found plan that breaks them."""
+        """Which level failed and why ("" when solved): the planner's message, or, for a
+        found plan that breaks the rules, the one ``finish_plan`` wrote naming them."""
         if self.solved:
             return ""
         if self.plan.status == "solved":
-            return f"verification failed: {self.verification.failed_rules()}"
+            return self.plan.message
         return f"{self.plan.status}: {self.plan.message}"
 
 
