@@ -249,8 +249,8 @@ def _outer_approximation(h: ModelHandles, P: CtoProblem, session: SolverSession,
             return first, None, []
         _add_to_pool(pool, *_upper_bound(h, session, deadline, binaries))
     bound = _master_loop(h, P, session, deadline, binaries, pool)
-    if not pool:
-        return SolveOutcome("time_limit", None, None, 0.0), None, []
+    if not pool:  # schedules, but no QP solved within its budgets: no upper bound
+        return SolveOutcome("work_limit", None, None, 0.0), None, []
     restore_values(h, pool[0][1])
     return SolveOutcome("feasible", pool[0][0], bound, 0.0), bound, pool
 
