@@ -21,6 +21,8 @@ MAX_MCCORMICK_SEGMENTS = 100
 MAX_SEED = 2**32 - 1
 MAX_DT = 10.0  # seconds
 MAX_TIME_LIMIT = 1e6  # seconds (11.6 days)
+MAX_CONTACT_DISTANCE = 1e-4  # m: a force acts only where bodies are this close
+MAX_TORQUE_RESIDUAL = 1e-6  # of m g R: the torque balance every accepted window keeps
 
 # Every field's range, checked on construction (``PlannerOptions.__post_init__``).
 WHOLE_RANGES: dict[str, tuple[int, int]] = {
@@ -32,9 +34,9 @@ WHOLE_RANGES: dict[str, tuple[int, int]] = {
     "chunk_steps": (1, 1000), "mip_node_limit": (1, 10**9)}
 POSITIVE = ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rotation",
             "contact_tolerance", "slip_speed", "torque_tolerance")
-NON_NEGATIVE = ("touch_tolerance", "finger_radius", "p_inside", "p_edge", "facet_margin",
+NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", "p_edge", "facet_margin",
                 "finger_reach", "weight_force", "weight_acceleration", "weight_margin")
-FLAGS = ("pivot_samples", "every_proposal", "exact_polish", "incremental")
+FLAGS = ("pivot_samples", "every_proposal", "exact_polish", "incremental", "finger_sweeps")
 
 @dataclass(frozen=True)
 class PlannerOptions:
@@ -53,7 +55,8 @@ class PlannerOptions:
     mip_gap: float = 1e-3  # relative gap of the final (cost) contact optimisation
     # --- geometry tolerances (metres) ---
     touch_tolerance: float = 1e-6  # a pose touching the environment is in C-free
-    contact_tolerance: float = 2e-3  # object/environment distance that counts as contact
+    contact_tolerance: float = 1e-4  # object/environment distance that counts as contact
+    contact_snap: float = 2e-3  # knots this close to a surface are moved onto it
     finger_radius: float = 2e-3  # fingers keep this clearance from walls
     # --- motion level ---
     max_step_translation: float = 0.1  # metres the object may move in one step
@@ -69,10 +72,11 @@ class PlannerOptions:
     weight_force: float = 1.0  # J: squared finger forces
     weight_acceleration: float = 1e-3  # J: squared finger accelerations
     weight_margin: float = 0.1  # J: friction-cone robustness margin beta (Fig. 6)
-    torque_tolerance: float = 0.04  # unpolished envelope torque error kept, x m g radius
+    torque_tolerance: float = 1e-6  # exact torque residual accepted, x m g radius
     coarse_segments: int = 1  # envelope pieces of the first (relaxed) solve
     polish_rounds: int = 6  # linearised exact-torque LPs (trust radius halved) before giving up
     exact_polish: bool = True  # re-solve with contact points fixed so torques are exact
+    finger_sweeps: bool = True  # keep idle fingers' straight moves out of a turning object
     grasp_candidates: int = 16  # constant grasps tried before a feasibility call's MILP
     grasp_min_steps: int = 10  # ... in calls of at least this many steps (short: MILP first)
     oa_iterations: int = 20  # outer-approximation rounds of the final (cost) solve
@@ -102,6 +106,12 @@ class PlannerOptions:
         _check(self.dt <= MAX_DT, "dt", f"at most {MAX_DT:g} s", self.dt)
         _check(self.time_limit <= MAX_TIME_LIMIT, "time_limit", f"at most {MAX_TIME_LIMIT:g} s",
                self.time_limit)
+        # The standard (docs/design.md, "Contacts that touch"): no option can loosen it.
+        _check(self.contact_tolerance <= MAX_CONTACT_DISTANCE, "contact_tolerance",
+               f"at most {MAX_CONTACT_DISTANCE:g} m", self.contact_tolerance)
+        _check(self.torque_tolerance <= MAX_TORQUE_RESIDUAL, "torque_tolerance",
+               f"at most {MAX_TORQUE_RESIDUAL:g} (of m g R)", self.torque_tolerance)
+        _check(self.contact_snap <= 0.05, "contact_snap", "at most 0.05 m", self.contact_snap)
         _check(self.facet_margin < 0.5, "facet_margin", "less than 0.5 (of a facet)",
                self.facet_margin)
         _check(isinstance(self.solver, str) and bool(self.solver), "solver", "a solver name",

@@ -9,9 +9,12 @@ opposes the slip (maximum dissipation); a sticking one gets the whole cone.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+import shapely
+from shapely.geometry import Polygon
 
 from vimiqp.constants import GRAVITY
 from vimiqp.contact.kinematics import backward_velocity, body_points_world
@@ -33,11 +36,11 @@ class EnvContact:
 
 @dataclass(frozen=True)
 class GroundContact:
-    """Table friction at an object vertex (traversal plane) at one step.
+    """Table friction at one support point of the object (traversal plane) at one step.
 
-    ``fixed_force`` is set when the vertex slides: the force is then known exactly
-    (magnitude mu_g m g / n against the velocity); otherwise the force is free with
-    norm at most ``bound`` (N)."""
+    ``fixed_force`` is set when the point slides: the force is then known exactly
+    (its share mu_g m g w of the load, against the velocity); otherwise the force is
+    free with norm at most ``bound`` (N)."""
 
     step: int
     point: tuple[float, float]
@@ -154,16 +157,62 @@ def _material_velocity(point: np.ndarray, poses: np.ndarray, t: int, dt: float) 
     return (point - before) / dt
 
 
+SUPPORT_POINTS = 32  # about this many area support points (``ground_support: area``)
+
+
+def support_points(vertices: tuple[tuple[float, float], ...], mode: str
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """Where the table carries the object (body frame, N x 2, m) and each point's share
+    of the load (N, summing to 1).
+
+    ``vertices``: the paper's model (Sec. VI-B), equal loads at the vertices. ``area``:
+    a uniform plate, as the object's uniform density implies: its constrained Delaunay
+    triangles, each cut into k x k equal triangles (k so that there are about
+    SUPPORT_POINTS in all), loaded at their centroids in proportion to their areas. The
+    load's centre is then the centre of mass, and a long slab resists turning about its
+    middle as a plate does, not as two loaded ends."""
+    body = np.asarray(vertices, dtype=float)
+    if mode == "vertices":
+        return body, np.full(len(body), 1.0 / len(body))
+    triangles = [np.asarray(t.exterior.coords)[:3] for t in
+                 shapely.constrained_delaunay_triangles(Polygon(body)).geoms]
+    k = max(1, math.ceil(math.sqrt(SUPPORT_POINTS / len(triangles))))
+    points, areas = [], []
+    for a, b, c in triangles:
+        for centre, area in _subdivided(a, b, c, k):
+            points.append(centre)
+            areas.append(area)
+    weights = np.asarray(areas) / np.sum(areas)
+    return np.asarray(points), weights
+
+
+def _subdivided(a: np.ndarray, b: np.ndarray, c: np.ndarray, k: int
+                ) -> list[tuple[np.ndarray, float]]:
+    """Centroids and areas of the k^2 equal triangles of a k x k split of triangle abc."""
+    u, v = (b - a) / k, (c - a) / k
+    area = abs(u[0] * v[1] - u[1] * v[0]) / 2
+    out = []
+    for i in range(k):
+        for j in range(k - i):
+            corner = a + i * u + j * v
+            out.append((corner + (u + v) / 3, area))  # the upright triangle
+            if i + j < k - 1:
+                out.append((corner + 2 * (u + v) / 3, area))  # the inverted one beside it
+    return out
+
+
 def ground_contacts(scenario: Scenario, poses: np.ndarray, dt: float, slip_speed: float,
                     gravity: float = GRAVITY) -> tuple[GroundContact, ...]:
-    """Table friction at every object vertex (traversal plane only; Sec. VI-B)."""
+    """Table friction at every support point (traversal plane only; Sec. VI-B, with the
+    load spread as ``friction.ground_support`` says: ``support_points``)."""
     if scenario.plane != "traversal":
         return ()
-    body = np.asarray(scenario.object.vertices, dtype=float)
-    bound = scenario.friction.ground * scenario.object.mass * gravity / len(body)
+    body, weights = support_points(scenario.object.vertices, scenario.friction.ground_support)
+    load = scenario.friction.ground * scenario.object.mass * gravity
     world = body_points_world(body, poses)
     out = []
     for v in range(len(body)):
+        bound = load * float(weights[v])
         vel = backward_velocity(world[:, v], dt)
         for t in range(len(poses)):
             speed = float(np.linalg.norm(vel[t]))

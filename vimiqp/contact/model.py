@@ -13,12 +13,15 @@ replaces (CT2).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pyomo.environ as pyo
 
 from vimiqp.contact.freespace import HalfPlanes
 from vimiqp.contact.handles import ModelHandles
 from vimiqp.contact.problem import CtoProblem
+from vimiqp.geometry.polygons import rotation
 
 
 def build_model(problem: CtoProblem) -> ModelHandles:
@@ -146,7 +149,65 @@ def _add_piece_family(m: pyo.ConcreteModel, P: CtoProblem, name: str, count: int
                     _inside(cons, m, P, c, t, piece_at(j, t), H[c, j, i])
                 if u <= last:
                     _inside(cons, m, P, c, u, piece_at(j, u), H[c, j, i])
+                if name == "object" and u <= last and P.options.finger_sweeps:
+                    _add_sweep(cons, m, P, c, (t, u), j, H[c, j, i])
             cons.add(sum(H[c, j, i] for j in range(count)) == 1)
+
+
+SWEEP_DEPTH = 5e-5  # m: how far a finger's straight move may dip into the turning object
+
+
+def sweep_samples(P: CtoProblem, t: int, u: int) -> int:  # noqa: N803
+    """Intervals of the move t -> u at whose inner points a finger's straight path is
+    kept outside the object (0 when the object does not turn: its body-frame path is
+    then straight, and the two ends suffice).
+
+    In the body frame the finger's path is curved when the object turns by dtheta: with
+    r(s) the finger's position relative to the body origin, the half-plane function
+    f(s) = (R(theta(s)) a) . r(s) - b has |f''| <= dtheta^2 |r| + 2 |dtheta| |r'|, and
+    between samples h apart the path dips at most h^2 max|f''| / 8 past them. Both |r|
+    and |r'| are bounded by the finger's box, so that dip is at most SWEEP_DEPTH."""
+    turn = abs(float(P.poses[u, 2] - P.poses[t, 2]))
+    if turn < 1e-12:
+        return 0
+    xmin, ymin, xmax, ymax = P.bounds
+    diag = float(np.hypot(xmax - xmin, ymax - ymin))
+    travel = diag + float(np.hypot(*(P.poses[u, :2] - P.poses[t, :2])))
+    curvature = turn * turn * diag + 2 * turn * travel
+    return max(2, math.ceil(math.sqrt(curvature / (8 * SWEEP_DEPTH))))
+
+
+def _add_sweep(cons, m, P: CtoProblem, c: int, move: tuple[int, int], j: int,  # noqa: N803
+               switch) -> None:
+    """Paper CT4 between knots (our addition): the finger moving straight from p(t) to
+    p(u) stays in object piece j while the object turns, at the inner sample points of
+    ``sweep_samples``, the pose (x, y, theta) interpolated linearly as `verify` does."""
+    t, u = move
+    n = sweep_samples(P, t, u)
+    if n == 0:
+        return
+    # Only an idle finger moves on its own: one in contact at either end is carried by
+    # the facet (its chord would cut into a turning object, but its path does not).
+    touching = m.contact[c, u] + (m.contact[c, t] if t >= P.first_step else
+                                  float(P.boundary.facet[c] is not None))
+    xmin, ymin, xmax, ymax = P.bounds
+    corners = np.array([[xmin, ymin], [xmin, ymax], [xmax, ymin], [xmax, ymax]])
+    hp = P.object_pieces[j]
+    for k in range(1, n):
+        s = k / n
+        x, y, theta = (1 - s) * P.poses[t] + s * P.poses[u]
+        A = hp.A @ rotation(theta).T  # noqa: N806
+        b = hp.b + A @ np.array([x, y])
+        for row, rhs in zip(A, b, strict=True):
+            big = float(np.max(corners @ row) - rhs)
+            if big <= 0:
+                continue
+            lhs = s * (row[0] * m.px[c, u] + row[1] * m.py[c, u])
+            if t >= P.first_step:
+                lhs += (1 - s) * (row[0] * m.px[c, t] + row[1] * m.py[c, t])
+            else:  # the move from the fixed step before the window
+                lhs += (1 - s) * float(row @ P.boundary.positions[c])
+            cons.add(lhs <= rhs + big * (1 - switch + touching))
 
 
 def _contains(hp: HalfPlanes, point: np.ndarray, tol: float = 1e-6) -> bool:

@@ -13,17 +13,20 @@ the contact optimisation decides whether it can be executed.
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 
 import numpy as np
 from shapely.geometry import Point
 from shapely.geometry.base import BaseGeometry
 
+from vimiqp.geometry.surfaces import settle_poses, world_surfaces
 from vimiqp.motion.sampling import (
     Motion,
     Pose3,
     build_motion,
     contact_vertices,
+    first_collision,
     pivot_motion,
     sample_target,
     sample_via,
@@ -32,6 +35,8 @@ from vimiqp.motion.sampling import (
 from vimiqp.options import PlannerOptions
 from vimiqp.roadmap import Region
 from vimiqp.scenario import Scenario
+
+log = logging.getLogger(__name__)
 
 _TRIES = ("straight", "pivot")
 _AIRBORNE_TRIES = ("support0", "support1", "straight", "pivot")
@@ -69,7 +74,8 @@ class EdgeTries:
         """The motion of try ``attempt``, or None if it would collide."""
         kind = self.kind(attempt)
         if kind not in self._made:
-            motion = propose(self.edge, kind, attempt, self.current, self.rng)
+            motion = settled(self.edge, self.current,
+                             propose(self.edge, kind, attempt, self.current, self.rng))
             if kind == "random":
                 return motion
             self._made[kind] = motion
@@ -87,13 +93,33 @@ def propose(edge: Edge, kind: str, attempt: int, current: Pose3, rng: np.random.
     return _sample(edge, current, 0 if kind == "straight" else attempt, rng)
 
 
+def settled(edge: Edge, current: Pose3, motion: Motion | None) -> Motion | None:
+    """``motion`` with every knot that comes within ``contact_snap`` of a surface moved
+    onto it (``vimiqp.geometry.surfaces``), so that a contact either touches or carries
+    no force; the goal pose is kept exactly. If the settled knots would collide (a
+    moved knot can cut a corner between knots), the motion is kept as sampled."""
+    o = edge.options
+    if motion is None or o.contact_snap <= 0:
+        return motion
+    shape = edge.scenario.object
+    poses = settle_poses(shape, motion.poses, world_surfaces(edge.scenario.environment),
+                         o.contact_snap, keep_last=edge.goal)
+    if first_collision(edge.free, shape, current, poses) is not None:
+        log.debug("settled knots collide: motion kept as sampled")
+        return motion
+    moved = float(np.max(np.abs(poses - motion.poses))) if len(poses) else 0.0
+    log.debug("motion settled: knots moved by at most %.2e", moved)
+    return Motion(poses, motion.via, tuple(float(v) for v in poses[-1]),  # type: ignore[arg-type]
+                  motion.kind)
+
+
 def _try_order(edge: Edge, current: Pose3) -> tuple[str, ...]:
     """The deterministic tries, in pairs; random ones follow."""
     if not edge.options.pivot_samples:
         return ("straight",)
     turning = abs(_theta(edge) - current[2]) > 1e-9 and edge.scenario.plane == "sagittal"
     airborne = turning and not contact_vertices(edge.free, edge.scenario.object, current,
-                                                edge.options.contact_tolerance)
+                                                edge.options.contact_snap)
     if airborne:
         return _AIRBORNE_TRIES
     return _EVERY_TRY if edge.options.every_proposal else _TRIES
@@ -107,7 +133,7 @@ def _pivot(edge: Edge, current: Pose3) -> Motion | None:
     """Turn about a vertex that touches the environment into the next region's slice
     (or to the goal's orientation, then straight to the goal)."""
     shape, o = edge.scenario.object, edge.options
-    for vertex in contact_vertices(edge.free, shape, current, o.contact_tolerance):
+    for vertex in contact_vertices(edge.free, shape, current, o.contact_snap):
         motion = _turn_about(edge, current, vertex)
         if motion is not None:
             return motion

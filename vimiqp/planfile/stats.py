@@ -72,7 +72,11 @@ class FinalCto:
 class SearchStats:
     """The forward search: regions expanded, contact optimisations (calls, build and solve
     time, s), sampling time (s), edges and motions tried, rejections by reason, whether
-    contacts were solved incrementally, and the final cost solve (None: none ran)."""
+    contacts were solved incrementally, the final cost solve (None: none ran), and the
+    contact windows kept: how many, how many of them polished to exact torques, and the
+    worst exact torque residual among them (of m g R, R the largest com-to-vertex
+    distance; None: none kept). Every step of the plan comes from a kept window, so that
+    worst residual bounds the plan's."""
 
     nodes_explored: int = 0
     cto_calls: int = 0
@@ -85,6 +89,9 @@ class SearchStats:
     rejections: Mapping[str, int] = field(default_factory=dict)
     incremental: bool = True
     final_cto: FinalCto | None = None
+    windows_kept: int = 0
+    windows_polished: int = 0
+    worst_torque_residual: float | None = None
 
     def to_dict(self) -> Json:
         return {"nodes_explored": self.nodes_explored, "cto_calls": self.cto_calls,
@@ -92,7 +99,9 @@ class SearchStats:
                 "cto_solve_time_s": self.cto_solve_time_s, "motion_time_s": self.motion_time_s,
                 "edges_tried": self.edges_tried, "samples_tried": self.samples_tried,
                 "rejections": dict(self.rejections), "incremental": self.incremental,
-                "final_cto": None if self.final_cto is None else self.final_cto.to_dict()}
+                "final_cto": None if self.final_cto is None else self.final_cto.to_dict(),
+                "windows_kept": self.windows_kept, "windows_polished": self.windows_polished,
+                "worst_torque_residual": self.worst_torque_residual}
 
     @classmethod
     def from_dict(cls, d: Json) -> SearchStats:
@@ -104,7 +113,9 @@ class SearchStats:
             motion_time_s=_float(d["motion_time_s"]), edges_tried=_int(d["edges_tried"]),
             samples_tried=_int(d["samples_tried"]), rejections=_counts(d["rejections"]),
             incremental=_bool(d["incremental"]),
-            final_cto=None if final is None else FinalCto.from_dict(final))
+            final_cto=None if final is None else FinalCto.from_dict(final),
+            windows_kept=_int(d["windows_kept"]), windows_polished=_int(d["windows_polished"]),
+            worst_torque_residual=_maybe_float(d["worst_torque_residual"]))
 
 
 @dataclass(frozen=True)

@@ -67,7 +67,8 @@ TOP_KEYS = ("format", "name", "description", "plane", "object", "environment", "
 TOP_REQUIRED = ("name", "plane", "object", "environment", "start", "goal")
 OBJECT_KEYS = ("vertices", "mass")
 ENVIRONMENT_KEYS = ("boundary", "obstacles")
-FRICTION_KEYS = ("finger", "environment", "ground")
+FRICTION_KEYS = ("finger", "environment", "ground", "ground_support")
+GROUND_SUPPORTS = ("area", "vertices")
 FINGER_KEYS = ("count", "max_force")
 PLANNER_KEYS = ("slices", "slice_range", "dt", "max_samples", "mccormick_segments", "seed",
                 "time_limit")
@@ -147,7 +148,9 @@ def _friction(block: _Block) -> Friction:
     block.check_keys(FRICTION_KEYS, ())
     return Friction(finger=block.number("finger", 0.1, lo=0.0, hi=FRICTION_MAX),
                     environment=block.number("environment", 0.1, lo=0.0, hi=FRICTION_MAX),
-                    ground=block.number("ground", 0.3, lo=0.0, hi=FRICTION_MAX))
+                    ground=block.number("ground", 0.3, lo=0.0, hi=FRICTION_MAX),
+                    ground_support=block.choice("ground_support", GROUND_SUPPORTS)
+                    if block.has("ground_support") else "area")
 
 
 def _fingers(block: _Block) -> Fingers:

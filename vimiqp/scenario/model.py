@@ -76,11 +76,14 @@ class Environment:
 
 @dataclass(frozen=True)
 class Friction:
-    """Coulomb coefficients (dimensionless)."""
+    """Coulomb coefficients (dimensionless), and how the table carries the object in the
+    traversal plane: ``area`` (a uniform plate, the default) or ``vertices`` (the paper's
+    equal loads at the vertices)."""
 
     finger: float = 0.1
     environment: float = 0.1
     ground: float = 0.3
+    ground_support: str = "area"
 
 
 @dataclass(frozen=True)

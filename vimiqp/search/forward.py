@@ -80,6 +80,9 @@ class _Search:
     edges_tried: int = 0
     samples_tried: int = 0
     final: CtoResult | None = None
+    windows_kept: int = 0
+    windows_polished: int = 0
+    worst_torque: float | None = None  # of m g R, over the kept windows
     last_status: str = ""  # how the last rejected contact call ended (plan_contacts)
 
     def graph(self) -> tuple[Roadmap, RoadmapValues]:
@@ -317,20 +320,33 @@ def _solve_range(search: _Search, first: int, stop: int, cost: bool) -> bool:
         search.last_status = result.status
         return False
     search.trajectory.store(problem, result.solution, offset)
+    _count_window(search, result)
     if cost:
         search.final = result
     return True
 
 
-def _exact_enough(search: _Search, result: CtoResult) -> bool:
-    """Polished solutions are exact; an envelope solution is kept only if its exact
-    torque residual is well inside what `verify` accepts (plan-format rule 5)."""
-    if result.polished:
-        return True
+def _torque_scale(search: _Search) -> float:
+    """m g R (N m), R the largest com-to-vertex distance: the torques' unit."""
     shape = search.scenario.object
-    scale = shape.mass * GRAVITY * shape.radius
+    return shape.mass * GRAVITY * shape.radius
+
+
+def _exact_enough(search: _Search, result: CtoResult) -> bool:
+    """A window is kept only if its exact torque residual is at most ``torque_tolerance``
+    (1e-6) of m g R: the standard, polished or not (an envelope solution can happen to
+    be exact; one that is not is rejected, never kept approximately)."""
     residual = result.torque_residual if result.torque_residual is not None else float("inf")
-    return residual <= search.options.torque_tolerance * scale
+    return residual <= search.options.torque_tolerance * _torque_scale(search)
+
+
+def _count_window(search: _Search, result: CtoResult) -> None:
+    """The kept window's figures for the plan's stats."""
+    search.windows_kept += 1
+    search.windows_polished += int(result.polished)
+    residual = (result.torque_residual or 0.0) / _torque_scale(search)
+    search.worst_torque = residual if search.worst_torque is None \
+        else max(search.worst_torque, residual)
 
 
 def _report(search: _Search, i: int, j: int, attempt: int) -> None:
@@ -350,7 +366,9 @@ def _search_stats(search: _Search, elapsed: float,
         cto_solve_time_s=search.cto_solve, motion_time_s=search.motion_time,
         edges_tried=search.edges_tried, samples_tried=search.samples_tried,
         rejections=dict(search.failures), incremental=search.options.incremental,
-        final_cto=None if search.final is None else _final_cto(search.final)))
+        final_cto=None if search.final is None else _final_cto(search.final),
+        windows_kept=search.windows_kept, windows_polished=search.windows_polished,
+        worst_torque_residual=search.worst_torque))
 
 
 def _final_cto(final: CtoResult) -> FinalCto:
