@@ -69,15 +69,25 @@ def _malformed(tmp_path: Path, text: str) -> tuple[int, str, str]:
     return run(str(path))
 
 
-def _plan_text(edit: Callable[[dict], None]) -> str:  # type: ignore[type-arg]
-    data = plan_to_dict(sp.block_carried())
+def _plan_text(edit: Callable[[dict], None],  # type: ignore[type-arg]
+               build: Callable[[], Plan] = sp.block_carried) -> str:
+    data = plan_to_dict(build())
     edit(data)
     return json.dumps(data)  # json allows NaN unless told otherwise: that is the point
 
 
 MALFORMED = {
     "not json": ("{ this is not json", "not JSON"),
-    "missing key": (_plan_text(lambda d: d["object"].pop("mass")), "mass: missing"),
+    "missing key": (_plan_text(lambda d: d["object"].pop("mass")), "object.mass: missing"),
+    # issue 13: a plan without steps is malformed, not a plan that fails verification
+    "missing steps": (_plan_text(lambda d: d.pop("steps")), "bad.json: steps: missing"),
+    "missing status": (_plan_text(lambda d: d.pop("status")), "status: missing"),
+    "missing facet": (_plan_text(lambda d: d["steps"][1]["fingers"][0].pop("facet")),
+                      "steps[1].fingers[0].facet: missing"),
+    "missing step time": (_plan_text(lambda d: d["steps"][4].pop("t")), "steps[4].t: missing"),
+    "missing normal": (_plan_text(lambda d: d["steps"][0]["environment_forces"][1].pop("normal"),
+                                  sp.block_resting_on_floor),
+                       "steps[0].environment_forces[1].normal: missing"),
     "wrong type": (_plan_text(lambda d: d.update(dt="fast")), "dt: expected a finite number"),
     "nan": (_plan_text(lambda d: d["steps"][2].update(pose=[0.0, float("nan"), 0.0])),
             "steps[2].pose: expected a finite number"),

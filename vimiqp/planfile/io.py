@@ -1,6 +1,8 @@
 """Plan files (`vimiqp.plan/1`, see docs/plan-format.md): JSON, atomic writes, the reader.
 
-Reading checks every key the format requires and raises PlanFileError naming it.
+Reading checks every key the format requires and raises PlanFileError naming it by its full
+path (e.g. ``steps[3].fingers[0].facet: missing (a required key)``): the file is then
+malformed, not a plan that fails verification.
 """
 
 from __future__ import annotations
@@ -113,36 +115,39 @@ def plan_from_dict(data: Any, source: str = "<plan>") -> Plan:
     d = r.mapping(data, "<top>")
     if d.get("format", FORMAT) != FORMAT:
         r.bad("format", f"expected {FORMAT!r}", d.get("format"))
-    status = d.get("status")
+    status = r.key(d, "status")
     if status not in STATUSES:
         r.bad("status", f"one of {', '.join(STATUSES)}", status)
     obj = r.mapping(r.key(d, "object"), "object")
     env = r.mapping(r.key(d, "environment"), "environment")
     fr = r.mapping(r.key(d, "friction"), "friction")
+    steps = r.sequence(r.key(d, "steps"), "steps")
     ground = fr.get("ground")
     return Plan(
         scenario=str(r.key(d, "scenario")),
-        status=status,  # type: ignore[arg-type]  # checked against STATUSES above
+        status=status,  # checked against STATUSES above
         plane=str(r.key(d, "plane")),
         dt=r.number(r.key(d, "dt"), "dt", positive=True),
         gravity=r.vec(r.key(d, "gravity"), "gravity"),
         object=PlanObject(
-            vertices=r.points(r.key(obj, "vertices"), "object.vertices", minimum=3),
-            com=r.vec(r.key(obj, "com"), "object.com"),
-            mass=r.number(r.key(obj, "mass"), "object.mass", positive=True),
-            inertia=r.number(r.key(obj, "inertia"), "object.inertia", positive=True),
+            vertices=r.points(r.key(obj, "vertices", "object"), "object.vertices", minimum=3),
+            com=r.vec(r.key(obj, "com", "object"), "object.com"),
+            mass=r.number(r.key(obj, "mass", "object"), "object.mass", positive=True),
+            inertia=r.number(r.key(obj, "inertia", "object"), "object.inertia", positive=True),
         ),
-        boundary=r.points(r.key(env, "boundary"), "environment.boundary", minimum=3),
+        boundary=r.points(r.key(env, "boundary", "environment"), "environment.boundary",
+                          minimum=3),
         obstacles=tuple(
             r.points(p, f"environment.obstacles[{i}]", minimum=3)
             for i, p in enumerate(r.sequence(env.get("obstacles", []), "environment.obstacles"))
         ),
-        friction_finger=r.number(r.key(fr, "finger"), "friction.finger"),
-        friction_environment=r.number(r.key(fr, "environment"), "friction.environment"),
+        friction_finger=r.number(r.key(fr, "finger", "friction"), "friction.finger"),
+        friction_environment=r.number(r.key(fr, "environment", "friction"),
+                                      "friction.environment"),
         friction_ground=None if ground is None else r.number(ground, "friction.ground"),
         start=r.pose(r.key(d, "start"), "start"),
         goal=r.pose(r.key(d, "goal"), "goal"),
-        steps=tuple(r.step(s, i) for i, s in enumerate(r.sequence(r.key(d, "steps"), "steps"))),
+        steps=tuple(r.step(s, i) for i, s in enumerate(steps)),
         message=str(d.get("message", "")),
         stats=stats_from_dict(r.mapping(d.get("stats", {}), "stats")),
         node_path=tuple(r.integer(n, f"node_path[{i}]")
@@ -162,9 +167,11 @@ class _Reader:
             shown = shown[:57] + "..."
         raise PlanFileError(f"{self.source}: {key}: expected {expected} (got {shown})")
 
-    def key(self, d: dict[str, Any], name: str) -> Any:
+    def key(self, d: dict[str, Any], name: str, parent: str = "") -> Any:
+        """``d[name]``; a missing key is named by its full path (``parent.name``)."""
         if name not in d:
-            raise PlanFileError(f"{self.source}: {name}: missing (a required key)")
+            path = f"{parent}.{name}" if parent else name
+            raise PlanFileError(f"{self.source}: {path}: missing (a required key)")
         return d[name]
 
     def mapping(self, value: Any, key: str) -> dict[str, Any]:
@@ -208,40 +215,43 @@ class _Reader:
             self.bad(key, f"at least {minimum} points", value)
         return tuple(self.vec(p, f"{key}[{i}]") for i, p in enumerate(seq))
 
-    def contact(self, value: Any, key: str) -> ContactForce:
+    def contact(self, value: Any, key: str, with_normal: bool) -> ContactForce:
+        """An environment force (``with_normal``: its normal is required) or a ground force."""
         d = self.mapping(value, key)
-        normal = d.get("normal")
+        normal = self.key(d, "normal", key) if with_normal else d.get("normal")
         return ContactForce(
-            point=self.vec(self.key(d, "point"), f"{key}.point"),
-            force=self.vec(self.key(d, "force"), f"{key}.force"),
-            normal=None if normal is None else self.vec(normal, f"{key}.normal"),
+            point=self.vec(self.key(d, "point", key), f"{key}.point"),
+            force=self.vec(self.key(d, "force", key), f"{key}.force"),
+            normal=None if normal is None and not with_normal else self.vec(normal,
+                                                                            f"{key}.normal"),
         )
 
     def step(self, value: Any, i: int) -> Step:
         key = f"steps[{i}]"
         d = self.mapping(value, key)
         fingers = []
-        for c, f in enumerate(self.sequence(self.key(d, "fingers"), f"{key}.fingers")):
-            fd = self.mapping(f, f"{key}.fingers[{c}]")
-            facet = fd.get("facet")
+        for c, f in enumerate(self.sequence(self.key(d, "fingers", key), f"{key}.fingers")):
+            where = f"{key}.fingers[{c}]"
+            fd = self.mapping(f, where)
+            facet = self.key(fd, "facet", where)  # null when out of contact, never left out
             if facet is not None and (isinstance(facet, bool) or not isinstance(facet, int)):
-                self.bad(f"{key}.fingers[{c}].facet", "an integer or null", facet)
+                self.bad(f"{where}.facet", "an integer or null", facet)
             fingers.append(FingerState(
-                position=self.vec(self.key(fd, "position"), f"{key}.fingers[{c}].position"),
-                force=self.vec(self.key(fd, "force"), f"{key}.fingers[{c}].force"),
+                position=self.vec(self.key(fd, "position", where), f"{where}.position"),
+                force=self.vec(self.key(fd, "force", where), f"{where}.force"),
                 facet=facet,
             ))
         return Step(
-            t=self.number(self.key(d, "t"), f"{key}.t"),
-            pose=self.pose(self.key(d, "pose"), f"{key}.pose"),
+            t=self.number(self.key(d, "t", key), f"{key}.t"),
+            pose=self.pose(self.key(d, "pose", key), f"{key}.pose"),
             fingers=tuple(fingers),
             environment_forces=tuple(
-                self.contact(c, f"{key}.environment_forces[{j}]")
+                self.contact(c, f"{key}.environment_forces[{j}]", with_normal=True)
                 for j, c in enumerate(self.sequence(d.get("environment_forces", []),
                                                     f"{key}.environment_forces"))
             ),
             ground_forces=tuple(
-                self.contact(c, f"{key}.ground_forces[{j}]")
+                self.contact(c, f"{key}.ground_forces[{j}]", with_normal=False)
                 for j, c in enumerate(self.sequence(d.get("ground_forces", []),
                                                     f"{key}.ground_forces"))
             ),
