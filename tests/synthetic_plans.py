@@ -6,6 +6,8 @@ physics code, so the verifier and the renderer can be tested against known truth
 
 The object is always a 0.2 m square (body frame centred on its centre of mass), mass 0.1 kg,
 inertia m (a^2 + b^2) / 12. Facets: 0 bottom, 1 right, 2 top, 3 left (CCW vertices).
+Corruptions each break one rule; the exploits of issue 13 (a)-(e) are plans that passed the
+verifier before it checked the rule each breaks.
 Use: ``from tests.synthetic_plans import block_carried``.
 """
 
@@ -13,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 
 from tests.scenes import SQUARE  # the same square: half side HALF
 from vimiqp.planfile import ContactForce, FingerState, Plan, PlanObject, PlanStats, Step
@@ -22,7 +25,12 @@ MASS = 0.1  # kg
 HALF = 0.1  # m, half the side of the square
 INERTIA = MASS * (2 * HALF) ** 2 * 2 / 12  # kg m^2, uniform square about its centre
 DT = 0.1  # s
+MU_ENV = 0.5  # friction.environment of every plan
 OFF = (0.0, 0.0)
+UP = (0.0, 1.0)  # the floor's normal
+Vec = tuple[float, float]
+BOX = ((-0.5, 0.0), (0.5, 0.0), (0.5, 1.0), (-0.5, 1.0))  # 1 m box, floor at y = 0
+IDLE = (FingerState((-0.3, 0.5), OFF, None), FingerState((0.3, 0.5), OFF, None))
 
 
 def _square() -> PlanObject:
@@ -31,33 +39,31 @@ def _square() -> PlanObject:
 
 def _plan(name: str, plane: str, boundary: tuple[tuple[float, float], ...],
           steps: tuple[Step, ...], friction_finger: float = 0.3,
-          friction_ground: float | None = None) -> Plan:
+          friction_ground: float | None = None,
+          obstacles: tuple[tuple[Vec, ...], ...] = ()) -> Plan:
     gravity = (0.0, -G) if plane == "sagittal" else (0.0, 0.0)
     return Plan(
         scenario=name, status="solved", plane=plane, dt=DT, gravity=gravity,
-        object=_square(), boundary=boundary, obstacles=(),
-        friction_finger=friction_finger, friction_environment=0.5,
+        object=_square(), boundary=boundary, obstacles=obstacles,
+        friction_finger=friction_finger, friction_environment=MU_ENV,
         friction_ground=friction_ground,
         start=steps[0].pose, goal=steps[-1].pose, steps=steps,
         stats=PlanStats(extra={"synthetic": True}), node_path=(),
     )
 
 
-def block_resting_on_floor(steps: int = 5) -> Plan:
-    """The square resting on the floor of a 1 m box; two floor forces carry its weight.
+def block_resting_on_floor(steps: int = 5, x: float = 0.0) -> Plan:
+    """The square resting on the floor of a 1 m box at ``x``; two floor forces at its bottom
+    corners carry its weight. With x = -0.4 its left corner sits in the box's corner.
 
     Fingers are away from the object with zero force; the pose never changes.
     """
-    box = ((-0.5, 0.0), (0.5, 0.0), (0.5, 1.0), (-0.5, 1.0))
-    pose = (0.0, HALF, 0.0)
+    pose = (x, HALF, 0.0)
     half_weight = MASS * G / 2
-    floor = tuple(
-        ContactForce(point=(x, 0.0), force=(0.0, half_weight), normal=(0.0, 1.0))
-        for x in (-HALF, HALF)
-    )
-    fingers = (FingerState((-0.3, 0.5), OFF, None), FingerState((0.3, 0.5), OFF, None))
-    return _plan("synthetic-resting", "sagittal", box, tuple(
-        Step(t=i * DT, pose=pose, fingers=fingers, environment_forces=floor)
+    floor = tuple(ContactForce(point=(x + dx, 0.0), force=(0.0, half_weight), normal=UP)
+                  for dx in (-HALF, HALF))
+    return _plan("synthetic-resting", "sagittal", BOX, tuple(
+        Step(t=i * DT, pose=pose, fingers=IDLE, environment_forces=floor)
         for i in range(steps)
     ))
 
@@ -111,6 +117,145 @@ def block_pushed_traversal(steps: int = 6, speed: float = 0.1, mu_ground: float 
     return _plan("synthetic-pushed", "traversal", table, tuple(out), friction_ground=mu_ground)
 
 
+def _rotate(theta: float, v: Sequence[float]) -> Vec:
+    c, s = math.cos(theta), math.sin(theta)
+    return (c * v[0] - s * v[1], s * v[0] + c * v[1])
+
+
+def _floor_support(x: float, pushes: Sequence[tuple[Vec, Vec]]) -> tuple[ContactForce, ...]:
+    """The two floor forces at the bottom corners of the square at rest at (x, HALF) that hold
+    it against its weight and the finger ``pushes`` ((point, force) pairs): equal friction,
+    the normal forces from the torque balance about the centre."""
+    fx, fy = sum(f[0] for _, f in pushes), sum(f[1] for _, f in pushes)
+    torque = sum((p[0] - x) * f[1] - (p[1] - HALF) * f[0] for p, f in pushes)
+    friction = -fx / 2  # each corner's
+    load = MASS * G - fy
+    # the corners' torque about the centre: HALF (b_right - b_left) + 2 HALF friction
+    shift = (-torque - 2 * HALF * friction) / HALF  # b_right - b_left
+    return (ContactForce((x - HALF, 0.0), (friction, (load - shift) / 2), UP),
+            ContactForce((x + HALF, 0.0), (friction, (load + shift) / 2), UP))
+
+
+def block_slid_on_floor(steps: int = 6, speed: float = 0.1) -> Plan:
+    """A finger on the left facet, at the centre's height, slides the square along the floor.
+
+    At rest at step 0; from step 1 on it moves ``speed`` m/s in +x, and each bottom corner's
+    friction is on its cone's edge against the slip, -mu N (maximum dissipation). The
+    friction's torque about the centre loads the front corner: N_front - N_back = mu m g.
+    The finger supplies mu m g plus m * accel (accel = speed/dt at step 1, 0 afterwards).
+    """
+    box = ((-0.5, 0.0), (1.0, 0.0), (1.0, 1.0), (-0.5, 1.0))
+    out = []
+    for i in range(steps):
+        x = speed * DT * i
+        friction = MU_ENV * MASS * G if i > 0 else 0.0
+        accel = speed / DT if i == 1 else 0.0
+        loads = ((MASS * G - friction) / 2, (MASS * G + friction) / 2)
+        floor = tuple(ContactForce((x + dx, 0.0), (-MU_ENV * n if i > 0 else 0.0, n), UP)
+                      for dx, n in zip((-HALF, HALF), loads, strict=True))
+        fingers = (FingerState((x - HALF, HALF), (MASS * accel + friction, 0.0), 3),
+                   FingerState((-0.4, 0.8), OFF, None))
+        out.append(Step(t=i * DT, pose=(x, HALF, 0.0), fingers=fingers,
+                        environment_forces=floor))
+    return _plan("synthetic-slid", "sagittal", box, tuple(out))
+
+
+LEAN = math.radians(20.0)  # tilt of block_leaning_on_step
+LEDGE_REACH = 0.15  # m, from the lowest corner along the bottom facet to the step's corner
+
+
+def block_leaning_on_step(steps: int = 4) -> Plan:
+    """The square tilted 20 degrees at rest: its lowest corner on the floor at the origin,
+    its bottom facet on the top-left corner of a step (an obstacle).
+
+    Two kinds of contact: an object vertex on a world edge (the floor's normal) and a world
+    corner on an object facet (the facet's inward normal). The ledge force is along that
+    normal (no friction) with the torque balance about the floor corner; the floor's
+    friction takes the ledge force's sideways part.
+    """
+    c, s = math.cos(LEAN), math.sin(LEAN)
+    origin = _rotate(LEAN, (HALF, HALF))  # lowest corner (body (-HALF, -HALF)) at (0, 0)
+    ledge = (LEDGE_REACH * c, LEDGE_REACH * s)
+    push = MASS * G * origin[0] / LEDGE_REACH  # ledge normal force: torques about (0, 0)
+    contacts = (ContactForce((0.0, 0.0), (push * s, MASS * G - push * c), UP),
+                ContactForce(ledge, (-push * s, push * c), (-s, c)))
+    step = ((ledge[0], 0.0), (ledge[0] + 0.2, 0.0), (ledge[0] + 0.2, ledge[1]), ledge)
+    box = ((-0.5, 0.0), (0.8, 0.0), (0.8, 1.0), (-0.5, 1.0))
+    fingers = (FingerState((-0.3, 0.5), OFF, None), FingerState((0.5, 0.5), OFF, None))
+    pose = (origin[0], origin[1], LEAN)
+    return _plan("synthetic-leaning", "sagittal", box, tuple(
+        Step(t=i * DT, pose=pose, fingers=fingers, environment_forces=contacts)
+        for i in range(steps)), obstacles=(step,))
+
+
+PRESS = 0.2 * MASS * G  # N, the finger force of block_regrasped_on_floor
+CORNER = (HALF, 2 * HALF)  # top-right corner of the square resting at x = 0
+
+
+def block_regrasped_on_floor() -> Plan:
+    """The square at rest on the floor; finger 0 presses down on the top facet at the
+    top-right corner (steps 0-1), lets go for one step (2), then pushes left on the right
+    facet at the same corner (steps 3-4): a change of facet through a free step."""
+    release = (CORNER[0] + 0.02, CORNER[1] + 0.02)
+    grips = [FingerState(CORNER, (0.0, -PRESS), 2)] * 2 + [FingerState(release, OFF, None)] + [
+        FingerState(CORNER, (-PRESS, 0.0), 1)] * 2
+    out = []
+    for i, grip in enumerate(grips):
+        floor = _floor_support(0.0, [(grip.position, grip.force)])
+        out.append(Step(t=i * DT, pose=(0.0, HALF, 0.0), fingers=(grip, IDLE[0]),
+                        environment_forces=floor))
+    return _plan("synthetic-regrasped", "sagittal", BOX, tuple(out))
+
+
+SPIN_ARM = 0.08  # m, the height of block_spun_on_table's fingers off the centre line
+
+
+def block_spun_on_table(steps: int = 6, spin: float = 0.5, centre_share: float = 0.2,
+                        support_at_centre: bool = True, mu_ground: float = 0.3) -> Plan:
+    """Top view: two fingers turn the square in place at ``spin`` rad/s on a table.
+
+    The table carries ``centre_share`` of the weight at the centre, which does not move and
+    sticks: its static friction (half its bound, along the body x axis) stays listed as a
+    ground force at a point that does not slide. Each corner carries a quarter of the rest
+    and slides, with friction mu on it against its velocity. So while every corner slides
+    the total friction is (1 - centre_share) mu m g, rightly less than mu m g.
+    ``support_at_centre=False`` leaves the centre's support out of the file (the corners
+    unchanged): then every listed point slides, and the total is too small.
+
+    The fingers push on the right facet (body (HALF, SPIN_ARM)) and the left facet (body
+    (-HALF, -SPIN_ARM)) along the body x axis: their difference balances the centre's
+    friction, their sum the torque of the corners' friction plus I alpha.
+    """
+    table = ((-0.5, -0.5), (1.0, -0.5), (1.0, 0.5), (-0.5, 0.5))
+    corner_friction = (1 - centre_share) * mu_ground * MASS * G / 4
+    out = []
+    for i in range(steps):
+        theta = spin * DT * i
+        ground: list[ContactForce] = []
+        torque = 0.0
+        for vertex in SQUARE if i > 0 else ():
+            now, then = _rotate(theta, vertex), _rotate(theta - spin * DT, vertex)
+            v = (now[0] - then[0], now[1] - then[1])
+            scale = -corner_friction / math.hypot(*v)
+            f = (scale * v[0], scale * v[1])
+            ground.append(ContactForce(now, f))
+            torque += now[0] * f[1] - now[1] * f[0]
+        held = centre_share * mu_ground * MASS * G / 2 if support_at_centre and i > 0 else 0.0
+        if held:
+            ground.append(ContactForce((0.0, 0.0), _rotate(theta, (held, 0.0))))
+        alpha = spin / DT if i == 1 else 0.0
+        both = (INERTIA * alpha - torque) / SPIN_ARM  # the two pushes' sum
+        left = (both - held) / 2
+        right = left + held
+        fingers = (
+            FingerState(_rotate(theta, (HALF, SPIN_ARM)), _rotate(theta, (-right, 0.0)), 1),
+            FingerState(_rotate(theta, (-HALF, -SPIN_ARM)), _rotate(theta, (left, 0.0)), 3),
+        )
+        out.append(Step(t=i * DT, pose=(0.0, 0.0, theta), fingers=fingers,
+                        ground_forces=tuple(ground)))
+    return _plan("synthetic-spun", "traversal", table, tuple(out), friction_ground=mu_ground)
+
+
 # --- corruptions: each breaks one rule of plan-format.md ------------------------------------
 
 def _replace_step(plan: Plan, i: int, **changes: object) -> Plan:
@@ -138,11 +283,12 @@ def finger_off_facet(plan: Plan, step: int = 3, gap: float = 0.01) -> Plan:
 
 
 def sticking_drift(plan: Plan, from_step: int = 4, slide: float = 1e-3) -> Plan:
-    """Rule 3: finger 0 slides ``slide`` metres up its facet from ``from_step`` on."""
+    """Rule 3: both fingers of ``block_carried`` slide ``slide`` metres up their facets from
+    ``from_step`` on; together, so that their squeezes' torques still cancel (rule 5)."""
     for i in range(from_step, len(plan.steps)):
-        f0, *rest = plan.steps[i].fingers
-        moved = dataclasses.replace(f0, position=(f0.position[0], f0.position[1] + slide))
-        plan = _replace_step(plan, i, fingers=(moved, *rest))
+        moved = tuple(dataclasses.replace(f, position=(f.position[0], f.position[1] + slide))
+                      for f in plan.steps[i].fingers)
+        plan = _replace_step(plan, i, fingers=moved)
     return plan
 
 
@@ -178,8 +324,144 @@ def ground_not_opposing(plan: Plan, step: int = 3, angle: float = 0.1) -> Plan:
     return _replace_step(plan, step, ground_forces=tuple(ground))
 
 
+def floor_points_off_the_corners(plan: Plan, gap: float = 1e-3) -> Plan:
+    """Rule 4: the resting block's floor forces act ``gap`` metres outside its corners, on the
+    floor but off the object. Symmetric, so both balances still hold."""
+    steps = []
+    for step in plan.steps:
+        moved = tuple(dataclasses.replace(
+            c, point=(c.point[0] + math.copysign(gap, c.point[0] - step.pose[0]), c.point[1]))
+            for c in step.environment_forces)
+        steps.append(dataclasses.replace(step, environment_forces=moved))
+    return dataclasses.replace(plan, steps=tuple(steps))
+
+
+def torque_off(plan: Plan, step: int = 2, residual: float = 0.01) -> Plan:
+    """Rule 5: at ``step`` the resting block's floor load moves between its corners so that
+    the torque residual is ``residual`` m g R (R = the corner's distance from the centre);
+    the forces still sum to the weight."""
+    shift = residual * MASS * G * math.hypot(HALF, HALF) / (2 * HALF)
+    left, right = plan.steps[step].environment_forces
+    moved = (dataclasses.replace(left, force=(left.force[0], left.force[1] + shift)),
+             dataclasses.replace(right, force=(right.force[0], right.force[1] - shift)))
+    return _replace_step(plan, step, environment_forces=moved)
+
+
+def ledge_takes_the_step_normal(plan: Plan) -> Plan:
+    """Rule 4: ``block_leaning_on_step``'s ledge contact declares the step's top normal
+    (0, 1) instead of the facet's: 20 degrees off, yet its force is still inside the cone."""
+    steps = tuple(dataclasses.replace(s, environment_forces=(
+        s.environment_forces[0], dataclasses.replace(s.environment_forces[1], normal=UP)))
+        for s in plan.steps)
+    return dataclasses.replace(plan, steps=steps)
+
+
+def _move_idle_finger(plan: Plan, finger: int, to: Vec, from_step: int) -> Plan:
+    for i in range(from_step, len(plan.steps)):
+        fingers = list(plan.steps[i].fingers)
+        fingers[finger] = FingerState(to, OFF, None)
+        plan = _replace_step(plan, i, fingers=tuple(fingers))
+    return plan
+
+
+def idle_finger_through_object(plan: Plan, step: int = 3) -> Plan:
+    """Rule 3: the resting block's finger 0 waits left of the block until ``step - 1`` and
+    right of it from ``step`` on: both ends clear, the straight move goes through it."""
+    plan = _move_idle_finger(plan, 0, (-0.3, HALF), 0)
+    return _move_idle_finger(plan, 0, (0.3, HALF), step)
+
+
+PILLAR = ((0.25, 0.0), (0.28, 0.0), (0.28, 0.6), (0.25, 0.6))  # of idle_finger_through_wall
+
+
+def idle_finger_through_wall(plan: Plan, step: int = 3) -> Plan:
+    """Rule 3: a pillar stands right of the resting block; finger 1 waits right of it and
+    moves left of it at ``step``, through it (both ends in the free space)."""
+    plan = dataclasses.replace(plan, obstacles=(PILLAR,))
+    return _move_idle_finger(plan, 1, (0.2, 0.5), step)
+
+
+# --- the exploits of issue 13: each passed the verifier before its rule was checked -----
+
+def no_ground_friction(plan: Plan) -> Plan:
+    """(a) ``block_pushed_traversal`` without its ground forces: the square slides over the
+    table with no friction, the finger pushing only for the acceleration. Fails "ground
+    force sum while sliding" (the total is 0, not mu m g)."""
+    steps = []
+    for step in plan.steps:
+        f0, *rest = step.fingers
+        push = f0.force[0] + sum(g.force[0] for g in step.ground_forces)
+        steps.append(dataclasses.replace(step, ground_forces=(), fingers=(
+            dataclasses.replace(f0, force=(push, 0.0)), *rest)))
+    return dataclasses.replace(plan, steps=tuple(steps))
+
+
+def friction_pushes_forward(plan: Plan) -> Plan:
+    """(b) ``block_slid_on_floor`` with no finger: the floor's friction pushes the square
+    forward (m accel at step 1, inside the cone), then it slides on with zero friction.
+    Fails "environment maximum dissipation"."""
+    steps = []
+    x = [s.pose[0] for s in plan.steps]
+    for i, step in enumerate(plan.steps):
+        accel = (x[i] - 2 * x[max(i - 1, 0)] + x[max(i - 2, 0)]) / DT**2
+        ahead = MASS * accel  # the floor's forward friction
+        # forward friction at the floor turns the square back: the back corner is loaded more
+        loads = ((MASS * G + ahead) / 2, (MASS * G - ahead) / 2)
+        floor = tuple(ContactForce(c.point, (ahead * n / (MASS * G), n), UP)
+                      for c, n in zip(step.environment_forces, loads, strict=True))
+        idle = (FingerState((-0.3, 0.8), OFF, None), step.fingers[1])
+        steps.append(dataclasses.replace(step, fingers=idle, environment_forces=floor))
+    return dataclasses.replace(plan, steps=tuple(steps))
+
+
+def finger_under_block(plan: Plan) -> Plan:
+    """(c) ``block_resting_on_floor`` carried by finger 0 on the bottom facet, between the
+    block and the floor, instead of by the floor. Fails "finger in free space"."""
+    steps = []
+    for step in plan.steps:
+        under = FingerState((step.pose[0], 0.0), (0.0, MASS * G), 0)
+        steps.append(dataclasses.replace(step, environment_forces=(),
+                                         fingers=(under, *step.fingers[1:])))
+    return dataclasses.replace(plan, steps=tuple(steps))
+
+
+TILT = math.radians(40.0)  # of tilted_floor_normals
+
+
+def tilted_floor_normals(steps: int = 4, push: float = 0.8 * MASS * G) -> Plan:
+    """(d) The square at rest on the floor resists a finger's push of 0.8 m g (more than
+    mu m g = 0.5 m g) because both floor contacts declare a normal tilted 40 degrees against
+    the push. The finger at the centre's height; the back corner's force along its declared
+    normal, the front corner takes the rest (inside its declared cone). Fails "environment
+    normal matches geometry" (the floor's normal is (0, 1))."""
+    normal = (-math.sin(TILT), math.cos(TILT))
+    # torque about the centre: HALF (b_front - b_back) - HALF push = 0
+    back_load = (MASS * G - push) / 2
+    back = (-back_load * math.tan(TILT), back_load)
+    front = (-push - back[0], MASS * G - back_load)
+    floor = (ContactForce((-HALF, 0.0), back, normal), ContactForce((HALF, 0.0), front, normal))
+    fingers = (FingerState((-HALF, HALF), (push, 0.0), 3), IDLE[1])
+    return _plan("synthetic-tilted-normals", "sagittal", BOX, tuple(
+        Step(t=i * DT, pose=(0.0, HALF, 0.0), fingers=fingers, environment_forces=floor)
+        for i in range(steps)))
+
+
+def facet_change_in_contact(plan: Plan) -> Plan:
+    """(e) ``block_regrasped_on_floor`` without its free step: finger 0 goes straight from the
+    top facet (step 2) to the right facet (step 3) at the corner, pressing all along. Fails
+    "finger facet change"."""
+    before = plan.steps[1]
+    return _replace_step(plan, 2, fingers=before.fingers,
+                         environment_forces=before.environment_forces)
+
+
 ALL_PLANS = {
     "resting": block_resting_on_floor,
     "carried": block_carried,
     "pushed": block_pushed_traversal,
+    "slid": block_slid_on_floor,
+    "leaning": block_leaning_on_step,
+    "regrasped": block_regrasped_on_floor,
+    "spun": block_spun_on_table,
+    "in corner": lambda: block_resting_on_floor(x=-0.4),
 }

@@ -42,6 +42,16 @@ CORRUPTED = {
     "wrong goal": (lambda: sp.wrong_goal(sp.block_carried()), 1, "endpoint position"),
     "ground force not opposing": (lambda: sp.ground_not_opposing(sp.block_pushed_traversal()), 4,
                                   "ground force opposes motion"),
+    # the exploits of issue 13 (a)-(e)
+    "no ground friction": (lambda: sp.no_ground_friction(sp.block_pushed_traversal()), 4,
+                           "ground force sum while sliding"),
+    "friction pushes forward": (lambda: sp.friction_pushes_forward(sp.block_slid_on_floor()), 4,
+                                "environment maximum dissipation"),
+    "finger under the block": (lambda: sp.finger_under_block(sp.block_resting_on_floor()), 3,
+                               "finger in free space"),
+    "tilted floor normals": (sp.tilted_floor_normals, 4, "environment normal matches geometry"),
+    "facet change in contact": (lambda: sp.facet_change_in_contact(sp.block_regrasped_on_floor()),
+                                3, "finger facet change"),
 }
 
 

@@ -12,7 +12,15 @@ from tests import synthetic_plans as sp
 from vimiqp.planfile import ContactForce, FingerState, Plan
 from vimiqp.scenario import Environment, ObjectShape, Pose, Scenario
 from vimiqp.verify import Verification, verify_plan
-from vimiqp.verify.rules import CONE_TOL, FORCE_BALANCE_TOL, PENETRATION_TOL
+from vimiqp.verify.checks import (
+    CONE_TOL,
+    ENV_CONTACT_TOL,
+    FINGER_CLEARANCE_TOL,
+    FORCE_BALANCE_TOL,
+    NORMAL_ANGLE_TOL,
+    PENETRATION_TOL,
+    TORQUE_BALANCE_TOL,
+)
 
 
 def check(result: Verification, name: str):  # type: ignore[no-untyped-def]
@@ -23,13 +31,19 @@ def failed_rules(result: Verification) -> set[int]:
     return {c.rule for c in result.failures}
 
 
+def failed_checks(result: Verification) -> set[str]:
+    return {c.name for c in result.failures}
+
+
 @pytest.mark.parametrize("build", sp.ALL_PLANS.values(), ids=sp.ALL_PLANS.keys())
 def test_exact_synthetic_plans_pass(build) -> None:  # type: ignore[no-untyped-def]
     result = verify_plan(build())
     assert result.passed, result.failures
-    # balances hold to rounding, not merely within the tolerance
-    assert check(result, "force balance").value < 1e-12
-    assert check(result, "torque balance").value < 1e-12
+    # balances, normals and dissipation hold to rounding, not merely within the tolerance
+    exact = {"force balance", "torque balance", "environment normal matches geometry",
+             "environment maximum dissipation", "ground force sum while sliding"}
+    for c in result.checks:
+        assert c.name not in exact or c.value < 1e-12, c
 
 
 def test_result_is_json_ready_and_names_every_rule() -> None:
@@ -198,3 +212,154 @@ def test_frames_rotate_counter_clockwise() -> None:
         for s in steps)
     on_facet = check(verify_plan(dataclasses.replace(good, steps=mirrored)), "finger on facet")
     assert on_facet.value == pytest.approx(0.2)
+
+
+# --- issue 13: the verifier's blind spots --------------------------------------------------
+
+EXPLOITS = {
+    "(a) traversal slide without ground forces": (
+        lambda: sp.no_ground_friction(sp.block_pushed_traversal()),
+        "ground force sum while sliding", 1.0, "step 1"),
+    "(b) floor friction pushes forward, then slides free": (
+        lambda: sp.friction_pushes_forward(sp.block_slid_on_floor()),
+        # the back corner at step 1, load N = (m g + F) / 2 with F = m 1 m/s^2: its forward
+        # friction F N / (m g) plus the missing mu N
+        "environment maximum dissipation",
+        (0.1 / (sp.MASS * sp.G) + sp.MU_ENV) * (sp.MASS * sp.G + 0.1) / 2,
+        "step 1, environment force 0"),
+    "(c) finger between the block and the floor": (
+        lambda: sp.finger_under_block(sp.block_resting_on_floor()),
+        "finger in free space", 1e-3, "step 0, finger 0"),
+    "(d) floor normal tilted 40 degrees": (
+        sp.tilted_floor_normals, "environment normal matches geometry", math.radians(40),
+        "step 0, environment force 0"),
+    "(e) facet change in contact": (
+        lambda: sp.facet_change_in_contact(sp.block_regrasped_on_floor()),
+        "finger facet change", 1.0, "steps 2-3, finger 0 (facet 2 to 1)"),
+}
+
+
+@pytest.mark.parametrize("case", EXPLOITS.values(), ids=EXPLOITS.keys())
+def test_each_exploit_fails_its_own_rule_alone(case) -> None:  # type: ignore[no-untyped-def]
+    build, name, value, where = case
+    result = verify_plan(build())
+    assert failed_checks(result) == {name}
+    found = check(result, name)
+    assert found.value == pytest.approx(value, rel=1e-9) and found.where == where
+
+
+def test_every_new_check_is_reported() -> None:
+    names = {c.name for c in verify_plan(sp.block_pushed_traversal()).checks}
+    assert {"environment normal matches geometry", "environment maximum dissipation",
+            "ground force sum while sliding", "finger in free space", "finger facet change",
+            "idle finger sweep outside object", "idle finger sweep in free space"} <= names
+
+
+def test_floor_force_off_the_object_fails_the_contact_distance_alone() -> None:
+    """1 mm off the corners: within the old 5 mm tolerance, not within 1e-4 m."""
+    result = verify_plan(sp.floor_points_off_the_corners(sp.block_resting_on_floor(), 1e-3))
+    assert failed_checks(result) == {"environment contact"}
+    assert check(result, "environment contact").value == pytest.approx(1e-3)
+    assert check(result, "environment contact").threshold == ENV_CONTACT_TOL == 1e-4
+
+
+def test_torque_residual_of_one_percent_fails_alone() -> None:
+    """0.01 m g R passed the old 0.05; the threshold is 1e-3 now."""
+    result = verify_plan(sp.torque_off(sp.block_resting_on_floor(), step=2, residual=0.01))
+    assert failed_checks(result) == {"torque balance"}
+    torque = check(result, "torque balance")
+    assert torque.value == pytest.approx(0.01) and torque.where == "step 2"
+    assert torque.threshold == TORQUE_BALANCE_TOL == 1e-3
+
+
+def test_world_corner_on_a_facet_takes_the_facet_normal() -> None:
+    """The leaning block's ledge force declares the step's (0, 1), 20 degrees from the
+    bottom facet's inward normal, with its force still in that cone: fails alone."""
+    assert verify_plan(sp.block_leaning_on_step()).passed
+    result = verify_plan(sp.ledge_takes_the_step_normal(sp.block_leaning_on_step()))
+    assert failed_checks(result) == {"environment normal matches geometry"}
+    normal = check(result, "environment normal matches geometry")
+    assert normal.value == pytest.approx(sp.LEAN) and normal.where.endswith("force 1")
+
+
+def _with_corner_contact(normal: tuple[float, float]) -> Plan:
+    """The block in the box's corner with one more, zero, environment force at that corner."""
+    plan = sp.block_resting_on_floor(x=-0.4)
+    extra = ContactForce(point=(-0.5, 0.0), force=(0.0, 0.0), normal=normal)
+    return dataclasses.replace(plan, steps=tuple(
+        dataclasses.replace(s, environment_forces=(*s.environment_forces, extra))
+        for s in plan.steps))
+
+
+def test_vertex_on_a_world_corner_allows_the_cone_between_the_normals() -> None:
+    """The block's corner in the box's corner: floor (0, 1) and wall (1, 0) span the cone."""
+    half = math.sqrt(0.5)
+    assert verify_plan(_with_corner_contact((half, half))).passed
+    assert verify_plan(_with_corner_contact((1.0, 0.0))).passed
+    below = (math.cos(math.radians(-30)), math.sin(math.radians(-30)))
+    result = verify_plan(_with_corner_contact(below))
+    assert failed_checks(result) == {"environment normal matches geometry"}
+    assert check(result, "environment normal matches geometry").value == pytest.approx(
+        math.radians(30))
+
+
+def test_normal_within_the_angle_tolerance_passes() -> None:
+    tilt = 0.8 * NORMAL_ANGLE_TOL
+    plan = sp.block_resting_on_floor()
+    tilted = tuple(dataclasses.replace(s, environment_forces=tuple(
+        dataclasses.replace(c, normal=(-math.sin(tilt), math.cos(tilt)))
+        for c in s.environment_forces)) for s in plan.steps)
+    result = verify_plan(dataclasses.replace(plan, steps=tilted))
+    assert result.passed
+    assert check(result, "environment normal matches geometry").value == pytest.approx(tilt)
+
+
+def test_zero_force_at_a_sliding_contact_is_inactive() -> None:
+    """An extra contact with no force under the sliding block dissipates nothing: fine."""
+    plan = sp.block_slid_on_floor()
+    steps = tuple(dataclasses.replace(s, environment_forces=(
+        *s.environment_forces,
+        ContactForce(point=s.environment_forces[1].point, force=(0.0, 0.0), normal=(0.0, 1.0))))
+        for s in plan.steps)
+    assert verify_plan(dataclasses.replace(plan, steps=steps)).passed
+
+
+def test_sticking_table_support_exempts_the_sliding_total() -> None:
+    """The spun block's centre sticks, so its total friction is 0.8 mu m g, rightly; left out
+    of the file, every listed point slides and the total must be mu m g."""
+    assert verify_plan(sp.block_spun_on_table()).passed
+    result = verify_plan(sp.block_spun_on_table(support_at_centre=False))
+    assert failed_checks(result) == {"ground force sum while sliding"}
+    assert check(result, "ground force sum while sliding").value == pytest.approx(0.2)
+
+
+def test_idle_finger_through_the_object_fails_the_sweep_alone() -> None:
+    result = verify_plan(sp.idle_finger_through_object(sp.block_resting_on_floor(), step=3))
+    assert failed_checks(result) == {"idle finger sweep outside object"}
+    sweep = check(result, "idle finger sweep outside object")
+    assert sweep.value == pytest.approx(sp.HALF) and sweep.where == (
+        "between steps 2 and 3, finger 0")
+
+
+def test_idle_finger_through_a_wall_fails_the_sweep_alone() -> None:
+    result = verify_plan(sp.idle_finger_through_wall(sp.block_resting_on_floor(), step=3))
+    assert failed_checks(result) == {"idle finger sweep in free space"}
+    sweep = check(result, "idle finger sweep in free space")
+    # the pillar is 3 cm wide: its middle is 1.5 cm deep, sampled every 2 mm or less
+    assert 0.013 < sweep.value <= 0.015 and sweep.where == "between steps 2 and 3, finger 1"
+
+
+def test_idle_finger_sweep_turns_the_object_with_theta() -> None:
+    """A finger still 2 cm right of the square while it turns a quarter: at 45 degrees the
+    finger is 0.12 / sqrt(2) = 0.085 m from both centre lines, 1.5 cm inside. Not exact
+    physics: only the sweep is checked."""
+    plan = sp.block_resting_on_floor(steps=2)
+    finger = FingerState(position=(0.12, sp.HALF), force=(0.0, 0.0), facet=None)
+    steps = tuple(dataclasses.replace(s, pose=(0.0, 0.3, angle), environment_forces=(),
+                                      fingers=(dataclasses.replace(finger, position=(
+                                          0.12, 0.3)), s.fingers[1]))
+                  for s, angle in zip(plan.steps, (0.0, math.pi / 2), strict=True))
+    turned = dataclasses.replace(plan, steps=steps, start=steps[0].pose, goal=steps[1].pose)
+    sweep = check(verify_plan(turned), "idle finger sweep outside object")
+    assert sweep.value == pytest.approx(sp.HALF - 0.12 / math.sqrt(2), abs=1e-3)
+    assert sweep.value > FINGER_CLEARANCE_TOL

@@ -1,6 +1,6 @@
 """The verifier's own planar geometry: rigid-body transforms, distances, cones and polygons.
 
-Pure helpers for vimiqp.verify, kept in the verifier's own code on purpose: like verify.py it
+Pure helpers for vimiqp.verify, kept in the verifier's own code on purpose: like the rules it
 imports no vimiqp.geometry or vimiqp.contact, so a planner geometry bug cannot hide a plan
 error. It uses only numpy, shapely and the plan's own data.
 
@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -73,10 +74,49 @@ def segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
     return float(np.linalg.norm(p - (a + s * ab)))
 
 
+def segment_distances(p: Any, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distances (m) from point ``p`` to each segment a[k]-b[k] (arrays k x 2)."""
+    q = np.asarray(p, dtype=float)
+    ab = b - a
+    length2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
+    s = np.clip(np.einsum("ij,ij->i", q - a, ab) / length2, 0.0, 1.0)
+    return np.asarray(np.linalg.norm(q - (a + s[:, None] * ab), axis=1))
+
+
 def inward_normal(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Unit left normal of edge a->b: into a counter-clockwise polygon."""
     d = b - a
     return np.array([-d[1], d[0]]) / float(np.linalg.norm(d))
+
+
+def left_normals(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Unit left normals of the edges a[k]->b[k] (arrays k x 2); zero for a zero-length edge."""
+    d = b - a
+    length = np.linalg.norm(d, axis=1)[:, None]
+    left = np.column_stack([-d[:, 1], d[:, 0]])
+    return np.divide(left, length, out=np.zeros_like(left), where=length > 0)
+
+
+def sector_gap(normal: Any, candidates: np.ndarray) -> float:
+    """Angle (rad) from a unit ``normal`` to the smallest sector holding every candidate
+    direction (rows of ``candidates``, zero rows ignored); 0 inside it, and 0 when they span
+    half a turn or more (their cone is then the whole plane) or there are none."""
+    length = np.linalg.norm(candidates, axis=1)
+    unit = candidates[length > 0] / length[length > 0, None]
+    if len(unit) == 0:
+        return 0.0
+    mean = unit.sum(axis=0)
+    if float(np.linalg.norm(mean)) < 1e-9:
+        return 0.0
+    ref = math.atan2(mean[1], mean[0])
+    offsets = [wrap(math.atan2(u[1], u[0]) - ref) for u in unit]
+    lo, hi = min(offsets), max(offsets)
+    if hi - lo >= math.pi:
+        return 0.0
+    at = wrap(math.atan2(normal[1], normal[0]) - ref)
+    if lo <= at <= hi:
+        return 0.0
+    return min(abs(wrap(at - lo)), abs(wrap(at - hi)))
 
 
 def cone_violation(force: Any, normal: np.ndarray, mu: float) -> float:
@@ -104,6 +144,78 @@ def free_space(plan: Plan) -> BaseGeometry:
         free = free.difference(Polygon(obstacle).buffer(0))
     shapely.prepare(free)
     return free
+
+
+@dataclass(frozen=True)
+class WorldEdges:
+    """The free space's outline as straight edges a[k]->b[k] with the free space on their
+    left (``normals``: unit, into the free space) and its corners (collinear joins dropped)."""
+
+    a: np.ndarray
+    b: np.ndarray
+    normals: np.ndarray
+    corners: np.ndarray
+
+
+def world_edges(free: BaseGeometry) -> WorldEdges:
+    """Edges and corners of the free space (every ring, obstacles' holes included)."""
+    starts, ends, corners = [], [], []
+    for part in shapely.get_parts(shapely.orient_polygons(free, exterior_cw=False)):
+        if not isinstance(part, Polygon):
+            continue
+        for ring in (part.exterior, *part.interiors):
+            v = corner_points(np.asarray(ring.coords)[:-1])
+            if len(v) < 3:
+                continue
+            starts.append(v)
+            ends.append(np.roll(v, -1, axis=0))
+            corners.append(v)
+    if not starts:
+        empty = np.zeros((0, 2))
+        return WorldEdges(empty, empty, empty, empty)
+    a, b = np.vstack(starts), np.vstack(ends)
+    return WorldEdges(a, b, left_normals(a, b), np.vstack(corners))
+
+
+def corner_points(ring: np.ndarray) -> np.ndarray:
+    """The vertices of a closed ring (no repeated last point) where its direction turns:
+    repeated points and joins of collinear edges dropped."""
+    v = ring
+    for _ in range(len(ring)):
+        if len(v) < 3:
+            return v
+        before = v - np.roll(v, 1, axis=0)
+        after = np.roll(v, -1, axis=0) - v
+        turn = before[:, 0] * after[:, 1] - before[:, 1] * after[:, 0]
+        lengths = np.linalg.norm(before, axis=1) * np.linalg.norm(after, axis=1)
+        straight = (np.abs(turn) <= 1e-12 * np.maximum(lengths, 1e-300)) & (
+            np.einsum("ij,ij->i", before, after) >= 0)
+        if not straight.any():
+            return v
+        v = v[~straight]
+    return v
+
+
+def outside_distances(free: BaseGeometry, points: np.ndarray) -> np.ndarray:
+    """Distance (m) of each point (rows) outside ``free``; 0 inside it."""
+    out = np.zeros(len(points))
+    if len(points) == 0:
+        return out
+    inside = shapely.contains_xy(free, points[:, 0], points[:, 1])
+    if not inside.all():
+        out[~inside] = shapely.distance(free, shapely.points(points[~inside]))
+    return out
+
+
+def inside_depths(poly: Polygon, points: np.ndarray) -> np.ndarray:
+    """Depth (m) of each point (rows) inside ``poly``; 0 outside it or on its outline."""
+    out = np.zeros(len(points))
+    if len(points) == 0:
+        return out
+    inside = shapely.contains_xy(poly, points[:, 0], points[:, 1])
+    if inside.any():
+        out[inside] = shapely.distance(poly.exterior, shapely.points(points[inside]))
+    return out
 
 
 def depth(shape: Polygon, free: BaseGeometry) -> float:
