@@ -34,8 +34,9 @@ WHOLE_RANGES: dict[str, tuple[int, int]] = {
     "chunk_steps": (1, 1000), "mip_node_limit": (1, 10**9)}
 POSITIVE = ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rotation",
             "contact_tolerance", "slip_speed", "torque_tolerance")
-NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", "p_edge", "facet_margin",
-                "finger_reach", "weight_force", "weight_acceleration", "weight_margin")
+NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", "p_edge",
+                "facet_margin", "finger_reach", "weight_force", "weight_acceleration",
+                "weight_margin")
 FLAGS = ("pivot_samples", "every_proposal", "exact_polish", "incremental", "finger_sweeps")
 
 @dataclass(frozen=True)

@@ -68,9 +68,10 @@ class Trajectory:
             env = tuple(ContactForce(ec.point, tuple(sol.env_forces[e]), ec.normal)
                         for e, ec in enumerate(problem.env_contacts)
                         if ec.step == t and np.linalg.norm(sol.env_forces[e]) > 1e-9)
+            # Every support point is listed, a sticking one with no force too: the table
+            # always touches, and `verify` needs them all to tell a slide (plan-format).
             ground = tuple(ContactForce(gc.point, tuple(sol.ground_forces[g]))
-                           for g, gc in enumerate(problem.ground)
-                           if gc.step == t and np.linalg.norm(sol.ground_forces[g]) > 1e-12)
+                           for g, gc in enumerate(problem.ground) if gc.step == t)
             self.contacts[offset + t] = StepContacts(fingers, tuple(sol.s[:, i]), env, ground)
 
 
