@@ -31,7 +31,7 @@ WHOLE_RANGES: dict[str, tuple[int, int]] = {
     "coarse_segments": (1, MAX_MCCORMICK_SEGMENTS), "polish_rounds": (0, 100),
     "grasp_candidates": (0, 1000), "grasp_min_steps": (1, 10**6), "oa_iterations": (1, 1000),
     "window": (0, 1000), "wide_window": (0, 1000), "dwell_steps": (0, 1000),
-    "chunk_steps": (1, 1000), "mip_node_limit": (1, 10**9)}
+    "chunk_steps": (1, 1000), "mip_node_limit": (1, 10**9), "sweep_rounds": (0, 100)}
 POSITIVE = ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rotation",
             "contact_tolerance", "slip_speed", "torque_tolerance")
 NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", "p_edge",
@@ -78,6 +78,7 @@ class PlannerOptions:
     polish_rounds: int = 6  # linearised exact-torque LPs (trust radius halved) before giving up
     exact_polish: bool = True  # re-solve with contact points fixed so torques are exact
     finger_sweeps: bool = True  # keep idle fingers' straight moves out of a turning object
+    sweep_rounds: int = 3  # re-solves of a contact call with more finger moves kept out
     grasp_candidates: int = 16  # constant grasps tried before a feasibility call's MILP
     grasp_min_steps: int = 10  # ... in calls of at least this many steps (short: MILP first)
     oa_iterations: int = 20  # outer-approximation rounds of the final (cost) solve

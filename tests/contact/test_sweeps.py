@@ -68,8 +68,8 @@ def test_no_samples_when_the_object_does_not_turn() -> None:
 
 @pytest.mark.slow
 def test_a_solved_spin_keeps_idle_fingers_out_of_the_square() -> None:
-    """A square spun 0.15 rad per step while the fingers hold it: every move with an idle
-    end stays outside the square along its straight path (checked on 200 points)."""
+    """A square spun 0.15 rad per step while the fingers hold it: every move idle at both
+    ends stays outside the square along its straight path (checked on 200 points)."""
     scenario = square_scenario()
     poses = _spin(6, 0.15)
     P = build_problem(scenario, poses, PlannerOptions())
@@ -78,8 +78,8 @@ def test_a_solved_spin_keeps_idle_fingers_out_of_the_square() -> None:
     sol = result.solution
     for c in range(P.fingers):
         for t in range(len(poses) - 1):
-            if sol.facets[c, t] >= 0 and sol.facets[c, t + 1] >= 0:
-                continue  # carried by its facet
+            if sol.facets[c, t] >= 0 or sol.facets[c, t + 1] >= 0:
+                continue  # moves in the object's frame (plan-format rule 3)
             for x in np.linspace(0.0, 1.0, 201):
                 pose = (1 - x) * poses[t] + x * poses[t + 1]
                 p = (1 - x) * sol.positions[c, t] + x * sol.positions[c, t + 1]

@@ -33,7 +33,8 @@ FULL = PlanStats(
         cto_solve_time_s=7.51, motion_time_s=0.06, edges_tried=3, samples_tried=15,
         rejections={"collision": 6, "contact optimisation infeasible": 10}, incremental=True,
         final_cto=FinalCto(objective=295.1, lower_bound=207.6, gap=0.296,
-                           torque_residual=6.7e-16, polished=True)),
+                           torque_residual=6.7e-16, polished=True),
+        windows_kept=9, windows_polished=8, worst_torque_residual=3.1e-15),
     verification=VerificationStats(passed=False, checks=(
         CheckStats("penetration", 2, 9.7e-5, 1e-3, True, "between steps 7 and 8 (s=0.50)"),
         CheckStats("torque balance", 5, None, 0.05, False, "step 1"))),
@@ -42,7 +43,8 @@ PLANNER_ORDER = [
     "roadmap_nodes", "roadmap_edges", "value_iterations", "seed", "roadmap_time_s",
     "planning_time_s", "nodes_explored", "cto_calls", "cto_time_s", "cto_build_time_s",
     "cto_solve_time_s", "motion_time_s", "edges_tried", "samples_tried", "rejections",
-    "incremental", "final_cto", "verification"]
+    "incremental", "final_cto", "windows_kept", "windows_polished", "worst_torque_residual",
+    "verification"]
 
 
 def _written(stats: PlanStats, tmp_path: Path) -> dict[str, Any]:

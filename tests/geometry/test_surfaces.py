@@ -27,9 +27,9 @@ def test_a_hovering_tilted_square_is_set_down_on_its_lowest_corner() -> None:
     pose = np.array([0.0, 0.1 + 1.3e-3, 0.01])
     settled = settle_pose(shape, pose, world_surfaces(BOX), SNAP)
     assert _lowest(settled) == pytest.approx(0.0, abs=1e-10)
-    # the smallest move that closes it: straight down, with no turn
-    assert settled[2] == pytest.approx(0.01, abs=1e-9)
-    assert settled[0] == pytest.approx(0.0, abs=1e-9)
+    # a small move (the arc of the radius of gyration counted), no larger than the gap
+    rho = shape.radius_of_gyration
+    assert math.hypot(*(settled[:2] - pose[:2])) + rho * abs(settled[2] - pose[2]) <= 1.3e-3
 
 
 def test_a_sunken_square_is_lifted_onto_the_floor() -> None:
@@ -44,17 +44,20 @@ def test_a_square_beyond_the_snap_distance_is_left_alone() -> None:
     assert settle_pose(shape, pose, world_surfaces(BOX), SNAP) == pytest.approx(pose)
 
 
-def test_in_a_slot_one_millimetre_wide_only_one_wall_is_closed() -> None:
-    """Walls at x = +-0.1005: closing both would need a narrower square; one closes, the
-    other keeps its 1 mm gap (so it can carry no force)."""
+def test_in_a_slot_one_millimetre_wide_no_wall_pushes_across_a_gap() -> None:
+    """Walls at x = +-0.1005, the square centred between them. Settling may close one
+    wall, or both by tilting the square (then its opposite corners really touch them);
+    whatever it does, every wall within 1e-4 m of a vertex is touched exactly, and the
+    square is inside the slot."""
     slot = Environment(boundary=((-0.1005, 0.0), (0.1005, 0.0), (0.1005, 1.0),
                                  (-0.1005, 1.0)))
     shape = square_scenario(environment=slot).object
     settled = settle_pose(shape, np.array([0.0, 0.5, 0.0]), world_surfaces(slot), SNAP)
     xs = to_world(np.asarray(SQUARE), tuple(settled))[:, 0]
-    gaps = sorted([float(np.min(xs)) + 0.1005, 0.1005 - float(np.max(xs))])
-    assert gaps[0] == pytest.approx(0.0, abs=1e-10)
-    assert gaps[1] == pytest.approx(1e-3, abs=1e-9)
+    gaps = np.concatenate([xs + 0.1005, 0.1005 - xs])
+    assert np.all(gaps >= -1e-10)
+    near = gaps[gaps <= 1e-4]
+    assert len(near) >= 1 and np.all(near <= 1e-10)
 
 
 def test_a_corner_below_a_facet_is_closed_onto_it() -> None:

@@ -59,7 +59,7 @@ def _add_piece_family(m: pyo.ConcreteModel, P: CtoProblem, name: str, count: int
                     _inside(cons, m, P, c, t, piece_at(j, t), H[c, j, i])
                 if u <= last:
                     _inside(cons, m, P, c, u, piece_at(j, u), H[c, j, i])
-                if name == "object" and u <= last and P.options.finger_sweeps:
+                if name == "object" and u <= last and (c, t) in P.swept_moves:
                     _add_sweep(cons, m, P, c, (t, u), j, H[c, j, i])
             cons.add(sum(H[c, j, i] for j in range(count)) == 1)
 
@@ -89,9 +89,9 @@ def sweep_samples(P: CtoProblem, t: int, u: int) -> int:  # noqa: N803
 
 def _add_sweep(cons, m, P: CtoProblem, c: int, move: tuple[int, int], j: int,  # noqa: N803
                switch) -> None:
-    """Paper CT4 between knots (our addition): the finger moving straight from p(t) to
-    p(u) stays in object piece j while the object turns, at the inner sample points of
-    ``sweep_samples``, the pose (x, y, theta) interpolated linearly as `verify` does."""
+    """Paper CT4 between knots (our addition): an idle finger moving straight from p(t)
+    to p(u) stays in object piece j while the object turns, at the inner sample points
+    of ``sweep_samples``, the pose (x, y, theta) interpolated linearly as `verify` does."""
     t, u = move
     n = sweep_samples(P, t, u)
     if n == 0:
@@ -103,13 +103,10 @@ def _add_sweep(cons, m, P: CtoProblem, c: int, move: tuple[int, int], j: int,  #
         assert P.boundary is not None
         start = tuple(float(v) for v in P.boundary.positions[c])
         was_touching = float(P.boundary.facet[c] is not None)
-    # A finger in contact at both ends is carried by its facet (its chord would cut into
-    # a turning object, but its path does not); one that touches down or lets go moves
-    # on its own. carried <= both contacts: it can free the rows only when both are 1.
-    carried = pyo.Var(bounds=(0.0, 1.0))
-    m.add_component(f"sweep_carried_{c}_{t}_{j}", carried)
-    cons.add(carried <= was_touching)
-    cons.add(carried <= m.contact[c, u])
+    # Only a finger idle at both ends moves straight in the world frame; one in contact at
+    # either end moves straight in the object's frame (plan-format rule 3), which the
+    # piece at both ends already keeps outside. ``touching`` frees the rows then.
+    touching = was_touching + m.contact[c, u]
     xmin, ymin, xmax, ymax = P.bounds
     corners = np.array([[xmin, ymin], [xmin, ymax], [xmax, ymin], [xmax, ymax]])
     hp = P.object_pieces[j]
@@ -122,7 +119,7 @@ def _add_sweep(cons, m, P: CtoProblem, c: int, move: tuple[int, int], j: int,  #
             if big > 0:  # else the whole finger box satisfies the row
                 lhs = (1 - s) * (row[0] * start[0] + row[1] * start[1]) \
                     + s * (row[0] * m.px[c, u] + row[1] * m.py[c, u])
-                cons.add(lhs <= rhs + big * (1 - switch + carried))
+                cons.add(lhs <= rhs + big * (1 - switch + touching))
 
 
 def _contains(hp: HalfPlanes, point: np.ndarray, tol: float = 1e-6) -> bool:
@@ -141,3 +138,42 @@ def _inside(cons, m, P, c, t, hp: HalfPlanes, switch) -> None:
         big = float(np.max(corners @ row) - rhs)
         if big > 0:
             cons.add(lhs <= rhs + big * (1 - switch))
+
+
+CHECK_POINTS = 64  # inner points at which a solved move is checked
+
+
+def cut_moves(P: CtoProblem, positions: np.ndarray, facets: np.ndarray  # noqa: N803
+              ) -> frozenset[tuple[int, int]]:
+    """The (finger, t) whose idle straight move t -> t+1 of a solution (positions C x W x
+    2, facets C x W, -1 off contact) dips more than SWEEP_DEPTH into the turning object,
+    checked at CHECK_POINTS inner points: a point is outside the object when it lies in
+    one of the object pieces (they cover the plane outside it)."""
+    cut = set()
+    first = P.first_step
+    for c in range(P.fingers):
+        for t in range(first - 1 if P.boundary is not None else first, len(P.poses) - 1):
+            if t >= first:
+                p0, idle0 = positions[c, t - first], facets[c, t - first] < 0
+            else:
+                assert P.boundary is not None
+                p0, idle0 = P.boundary.positions[c], P.boundary.facet[c] is None
+            if not idle0 or facets[c, t + 1 - first] >= 0 or sweep_samples(P, t, t + 1) == 0:
+                continue
+            if _worst_depth(P, t, p0, positions[c, t + 1 - first]) > SWEEP_DEPTH:
+                cut.add((c, t))
+    return frozenset(cut)
+
+
+def _worst_depth(P: CtoProblem, t: int, p0: np.ndarray, p1: np.ndarray) -> float:  # noqa: N803
+    """How deep (m) the straight path p0 -> p1 gets into the object moving from step t to
+    t+1: at each point the smallest, over the pieces, of its worst row violation."""
+    worst = 0.0
+    for k in range(1, CHECK_POINTS + 1):
+        s = k / (CHECK_POINTS + 1)
+        x, y, theta = (1 - s) * P.poses[t] + s * P.poses[t + 1]
+        point = (1 - s) * np.asarray(p0) + s * np.asarray(p1)
+        body = rotation(theta).T @ (point - (x, y))
+        depth = min(float(np.max(hp.A @ body - hp.b)) for hp in P.object_pieces)
+        worst = max(worst, depth)
+    return worst

@@ -38,6 +38,7 @@ from vimiqp.contact.edits import (
 from vimiqp.contact.grasps import Grasp, grasp_schedules
 from vimiqp.contact.handles import ModelHandles
 from vimiqp.contact.model import build_model
+from vimiqp.contact.model_free_space import cut_moves
 from vimiqp.contact.polish import polish
 from vimiqp.contact.problem import CtoProblem
 from vimiqp.solver import SolveOutcome, SolverSession, model_size
@@ -81,8 +82,33 @@ def solve_cto(problem: CtoProblem, time_limit: float, solver: str = "highs") -> 
     A feasibility call of at least ``grasp_min_steps`` steps first tries constant
     grasps (``vimiqp.contact.grasps``) on the one-piece model: the first that
     solves and polishes is the answer; if none does, the MILP decides as above.
+
+    Idle fingers' moves between knots are checked on the answer (``cut_moves``); where
+    one cuts through the turning object, the call is solved again with that move kept
+    out at inner points, up to ``sweep_rounds`` times (then ``work_limit``). Most moves
+    never come near the object, so only a few get those rows.
     """
     deadline = time.perf_counter() + time_limit
+    spent = (0.0, 0.0)  # build and solve seconds of earlier rounds
+    for _ in range(problem.options.sweep_rounds + 1):
+        result = _solve_schedules(problem, deadline, solver)
+        result = replace(result, build_time=result.build_time + spent[0],
+                         solve_time=result.solve_time + spent[1])
+        if result.solution is None or not problem.options.finger_sweeps:
+            return result
+        cut = cut_moves(problem, result.solution.positions, result.solution.facets)
+        if not cut:
+            return result
+        log.debug("idle fingers cut through the turning object at %s: solved again with "
+                  "their moves swept", sorted(cut))
+        problem = replace(problem, swept_moves=problem.swept_moves | cut)
+        spent = (result.build_time, result.solve_time)
+    # The work budget is spent with a move still cutting through: a deterministic rejection.
+    return replace(result, status="work_limit", solution=None)
+
+
+def _solve_schedules(problem: CtoProblem, deadline: float, solver: str) -> CtoResult:
+    """One solve of ``problem`` as ``solve_cto`` describes, without the sweep rounds."""
     o = problem.options
     grasps = grasp_schedules(problem, o.grasp_candidates) if o.exact_polish \
         and len(problem.steps) >= o.grasp_min_steps else ()

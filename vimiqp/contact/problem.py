@@ -64,6 +64,9 @@ class CtoProblem:
     boundary: FingerBoundary | None
     with_cost: bool
     options: PlannerOptions
+    # (finger, t): the moves t -> t+1 whose straight path is kept out of the turning object
+    # at inner points (added by solve_cto where a solution without them cut through it)
+    swept_moves: frozenset[tuple[int, int]] = frozenset()
 
     @property
     def steps(self) -> range:

@@ -2,15 +2,17 @@
 
 A force acts only where bodies touch (the standard: within 1e-4 m). A sampled knot
 whose object comes within ``contact_snap`` (2 mm) of a wall but does not touch it, or
-sinks into it by less than that, is *settled*: moved by the shortest translation that
-closes those contacts exactly (its orientation is kept), so that the wall can carry the
-object there and a wall the object does not touch never pushes it (docs/design.md,
-"Contacts that touch").
+sinks into it by less than that, is *settled*: moved by the smallest change of pose that
+closes those contacts exactly, so that the wall can carry the object there and a wall the
+object does not touch never pushes it (docs/design.md, "Contacts that touch"). The change
+of pose may turn the object a little (measured as the arc its radius of gyration
+travels): a peg tilted in its hole then rests on both walls, as it physically can; a
+translation alone left the peg task unsolved.
 
 Two kinds of contact, as in the paper's CT3: an object vertex on a world edge, and a
 protruding world corner on an object facet. Their gaps are signed distances (m, positive
-on the free side), linear in the position, so Newton's method on the chosen set
-converges at once. Contacts are added greedily, nearest first, and a
+on the free side), linear in the position and smooth in the angle, so Newton's method on
+the chosen set converges in a few steps. Contacts are added greedily, nearest first, and a
 contact is kept only if the whole set still closes exactly without sinking the object
 deeper anywhere else: in a slot 1 mm wider than the object one wall is closed, not both.
 
@@ -138,30 +140,27 @@ def _gaps(body: np.ndarray, pose: np.ndarray, surfaces: Surfaces, pairs: list[_P
     return np.array(gaps), np.array(rows).reshape(-1, 3)
 
 
-def _close(body: np.ndarray, pose: np.ndarray, surfaces: Surfaces, pairs: list[_Pair]
-           ) -> np.ndarray | None:
-    """The nearest translation of ``pose`` (its orientation kept) at which every pair's gap
-    is zero, by Newton's method with minimum-norm steps; None if they do not all close.
-
-    Only translations: the sampled orientation is the roadmap slice's or the motion's own,
-    and a turn could jam a square into a slot wider than it by touching both walls with
-    opposite corners, the squeeze the 1e-4 m rule is there to stop."""
+def _close(body: np.ndarray, pose: np.ndarray, surfaces: Surfaces, pairs: list[_Pair],
+           rho: float) -> np.ndarray | None:
+    """The nearest pose (theta weighted by ``rho`` m/rad) at which every pair's gap is
+    zero, by Gauss-Newton with minimum-norm steps; None if they do not all close."""
     q = pose.copy()
+    scale = np.array([1.0, 1.0, 1.0 / rho])
     for _ in range(NEWTON_STEPS):
         g, jac = _gaps(body, q, surfaces, pairs)
         if np.max(np.abs(g)) <= CLOSED:
             return q
-        step, *_ = np.linalg.lstsq(jac[:, :2], -g, rcond=None)
-        q[:2] += step
+        step, *_ = np.linalg.lstsq(jac * scale, -g, rcond=None)
+        q = q + step * scale
     g, _ = _gaps(body, q, surfaces, pairs)
     return q if np.max(np.abs(g)) <= CLOSED else None
 
 
 def settle_pose(shape: ObjectShape, pose: np.ndarray, surfaces: Surfaces, snap: float
                 ) -> np.ndarray:
-    """``pose`` translated onto the surfaces it comes within ``snap`` (m) of: nearest
-    contacts first, each kept only if the set still closes exactly by a translation of
-    less than 2 ``snap`` and no contact within 2 ``snap`` sinks deeper than it was."""
+    """``pose`` moved onto the surfaces it comes within ``snap`` (m) of: nearest contacts
+    first, each kept only if the set still closes exactly, the pose moves less than
+    2 ``snap`` and no contact within 2 ``snap`` sinks deeper than it was."""
     pose = np.asarray(pose, dtype=float)
     if snap <= 0:
         return pose
@@ -171,20 +170,46 @@ def settle_pose(shape: ObjectShape, pose: np.ndarray, surfaces: Surfaces, snap: 
         return pose
     before, _ = _gaps(body, pose, surfaces, watched)
     order = np.argsort(np.abs(before), kind="stable")
+    rho = max(shape.radius_of_gyration, 1e-6)
     chosen: list[_Pair] = []
     best = pose
     for i in order:
         if abs(before[i]) > snap:
             break
-        trial = _close(body, pose, surfaces, [*chosen, watched[i]])
-        if trial is None or float(np.hypot(*(trial[:2] - pose[:2]))) > 2 * snap:
+        if watched[i] in chosen:
             continue
-        after, _ = _gaps(body, trial, surfaces, watched)
-        if np.any(after < np.minimum(before, 0.0) - DEEPER):
-            continue
-        chosen.append(watched[i])
-        best = trial
+        trial = _close_with_followers(body, pose, surfaces, watched, before, snap,
+                                      [*chosen, watched[i]], rho)
+        if trial is not None:
+            best, chosen = trial
     return best
+
+
+def _close_with_followers(body: np.ndarray, pose: np.ndarray, surfaces: Surfaces,
+                          watched: list[_Pair], before: np.ndarray, snap: float,
+                          pairs: list[_Pair], rho: float
+                          ) -> tuple[np.ndarray, list[_Pair]] | None:
+    """Close ``pairs``; where that sinks another watched contact deeper than it was, close
+    it too (a sunken block lifted by one corner would tip onto the other), as long as it is
+    within ``snap``. The pose and the closed set, or None if they cannot all close within
+    a move of 2 ``snap``."""
+    for _ in range(len(watched)):
+        trial = _close(body, pose, surfaces, pairs, rho)
+        if trial is None or _moved(trial, pose, rho) > 2 * snap:
+            return None
+        after, _ = _gaps(body, trial, surfaces, watched)
+        sunk = [k for k in np.flatnonzero(after < np.minimum(before, 0.0) - DEEPER)
+                if watched[k] not in pairs]
+        if not sunk:
+            return trial, pairs
+        if any(abs(before[k]) > snap for k in sunk):
+            return None
+        pairs = pairs + [watched[k] for k in sunk]
+    return None
+
+
+def _moved(a: np.ndarray, b: np.ndarray, rho: float) -> float:
+    return float(np.hypot(a[0] - b[0], a[1] - b[1]) + rho * abs(a[2] - b[2]))
 
 
 def settle_poses(shape: ObjectShape, poses: np.ndarray, surfaces: Surfaces, snap: float,

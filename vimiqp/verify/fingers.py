@@ -115,7 +115,10 @@ def _sweep_figures(plan: Plan, free: Any) -> tuple[list[tuple[float, str]],
                                                     list[tuple[float, str]]]:
     """Worst depth inside the object and outside the free space of each move of a finger
     that is out of contact at either end, sampled at s = k/N, k = 1..N-1 (the ends are the
-    steps' own checks). Both ends in contact: the finger rides on the object, no sweep."""
+    steps' own checks). Idle at both ends, the finger moves straight in the world; in
+    contact at one end (touching down or letting go), straight in the object's frame, as
+    a hand leaves or meets a moving part; in contact at both, it rides on the object and
+    is not swept (plan-format rule 3)."""
     body = Polygon(plan.object.vertices)
     moves: list[tuple[str, np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
     too_far: list[tuple[float, str]] = []
@@ -133,7 +136,14 @@ def _sweep_figures(plan: Plan, free: Any) -> tuple[list[tuple[float, str]],
                                           f"needed, more than {MAX_SWEEP_SUBSTEPS})"))
                 continue
             s = np.arange(1, n)[:, None] / n
-            moves.append((where, p0 + s * (p1 - p0), pose0 + s * (pose1 - pose0), p0, p1))
+            poses = pose0 + s * (pose1 - pose0)
+            if f0.facet is None and f1.facet is None:  # straight in the world
+                points = p0 + s * (p1 - p0)
+            else:  # touching down or letting go: straight in the object's frame
+                b0, b1 = geo.to_body(pose0, p0), geo.to_body(pose1, p1)
+                points = np.array([geo.to_world(q, b0 + k * (b1 - b0))
+                                   for q, k in zip(poses, s[:, 0], strict=True)])
+            moves.append((where, points.reshape(-1, 2), poses, p0, p1))
     if sum(len(m[1]) for m in moves) > MAX_SWEEP_CHECKS:
         failed = [(math.inf, f"every step: more than {MAX_SWEEP_CHECKS} finger sweep samples")]
         return failed, list(failed)
