@@ -76,7 +76,7 @@ def test_each_level_that_did_not_run_writes_no_keys(tmp_path: Path) -> None:
     assert list(_written(no_path, tmp_path)) == PLANNER_ORDER[:6]
     assert read_plan(tmp_path / "plan.json").stats == no_path
     written = _written(contacts_only, tmp_path)
-    assert list(written) == PLANNER_ORDER[5:17] and written["final_cto"] is None
+    assert list(written) == PLANNER_ORDER[5:20] and written["final_cto"] is None
     assert read_plan(tmp_path / "plan.json").stats == contacts_only
 
 
