@@ -23,6 +23,7 @@ from vimiqp.planfile.stats import (
     PlanStats,
     RoadmapStats,
     SearchStats,
+    SimulationStats,
     VerificationStats,
     stats_from_dict,
     stats_to_dict,
@@ -30,7 +31,8 @@ from vimiqp.planfile.stats import (
 
 __all__ = [
     "FORMAT", "STATUSES", "CheckStats", "ContactForce", "FinalCto", "FingerState", "Plan",
-    "PlanObject", "PlanStats", "RoadmapStats", "SearchStats", "Status", "Step", "Vec",
+    "PlanObject", "PlanStats", "RoadmapStats", "SearchStats", "SimulationStats", "Status",
+    "Step", "Vec",
     "VerificationStats", "plan_from_dict", "plan_to_dict", "read_plan", "stats_from_dict",
     "stats_to_dict", "write_plan",
 ]

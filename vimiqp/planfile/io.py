@@ -32,7 +32,7 @@ MAX_MAGNITUDE = 1e9  # no number of a plan (m, rad, N, kg, s) is larger: beyond 
 
 def plan_to_dict(plan: Plan) -> dict[str, Any]:
     """The JSON-ready dict of a plan, keys in the order of the format."""
-    return {
+    out: dict[str, Any] = {
         "format": FORMAT,
         "scenario": plan.scenario,
         "status": plan.status,
@@ -61,6 +61,9 @@ def plan_to_dict(plan: Plan) -> dict[str, Any]:
         "stats": stats_to_dict(plan.stats),
         "node_path": list(plan.node_path),
     }
+    if plan.finger_max_force is not None:  # added key (docs/plan-format.md)
+        out["fingers"] = {"max_force": plan.finger_max_force}
+    return out
 
 
 def _step_to_dict(step: Step) -> dict[str, Any]:
@@ -120,6 +123,8 @@ def plan_from_dict(data: Any, source: str = "<plan>") -> Plan:
     env = r.mapping(r.key(d, "environment"), "environment")
     fr = r.mapping(r.key(d, "friction"), "friction")
     ground = fr.get("ground")
+    fingers = r.mapping(d.get("fingers", {}), "fingers")
+    max_force = fingers.get("max_force")
     return Plan(
         scenario=str(r.key(d, "scenario")),
         status=status,  # type: ignore[arg-type]  # checked against STATUSES above
@@ -147,6 +152,8 @@ def plan_from_dict(data: Any, source: str = "<plan>") -> Plan:
         stats=stats_from_dict(r.mapping(d.get("stats", {}), "stats")),
         node_path=tuple(r.integer(n, f"node_path[{i}]")
                         for i, n in enumerate(r.sequence(d.get("node_path", []), "node_path"))),
+        finger_max_force=None if max_force is None
+        else r.number(max_force, "fingers.max_force", positive=True),
     )
 
 

@@ -61,7 +61,9 @@ class PlanObject:
 
 @dataclass(frozen=True)
 class Plan:
-    """A whole plan file."""
+    """A whole plan file. ``finger_max_force`` (N) is the bound on each finger force's
+    norm the plan was made with (``fingers.max_force``; None in files written before
+    that key was added)."""
 
     scenario: str
     status: Status
@@ -80,3 +82,4 @@ class Plan:
     message: str = ""
     stats: PlanStats = field(default_factory=PlanStats)
     node_path: tuple[int, ...] = ()
+    finger_max_force: float | None = None

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 __all__ = ["CheckStats", "FinalCto", "PlanStats", "RoadmapStats", "SearchStats",
-           "VerificationStats", "stats_from_dict", "stats_to_dict"]
+           "SimulationStats", "VerificationStats", "stats_from_dict", "stats_to_dict"]
 
 Json = dict[str, Any]
 T = TypeVar("T")
@@ -150,6 +150,48 @@ class VerificationStats:
 
 
 @dataclass(frozen=True)
+class SimulationStats:
+    """The plan executed in MuJoCo (``--simulate``, docs/simulation.md): passed when the
+    object ends within the tolerances; final error of the centre of mass (m) and of the
+    angle (degrees; None: the simulation did not finish), the largest tracking error (m:
+    an object vertex's distance from its planned place) and its step, the first step
+    beyond the tracking threshold, the first step dropped or out of the world (None:
+    never), wall time (s) and a one-line diagnosis."""
+
+    passed: bool
+    final_position_error_m: float | None = None
+    final_angle_error_deg: float | None = None
+    worst_tracking_error_m: float | None = None
+    worst_tracking_step: int = 0
+    first_divergence_step: int | None = None
+    dropped_step: int | None = None
+    left_world_step: int | None = None
+    wall_time_s: float = 0.0
+    diagnosis: str = ""
+
+    def to_dict(self) -> Json:
+        return {"passed": self.passed, "final_position_error_m": self.final_position_error_m,
+                "final_angle_error_deg": self.final_angle_error_deg,
+                "worst_tracking_error_m": self.worst_tracking_error_m,
+                "worst_tracking_step": self.worst_tracking_step,
+                "first_divergence_step": self.first_divergence_step,
+                "dropped_step": self.dropped_step, "left_world_step": self.left_world_step,
+                "wall_time_s": self.wall_time_s, "diagnosis": self.diagnosis}
+
+    @classmethod
+    def from_dict(cls, d: Json) -> SimulationStats:
+        return cls(passed=_bool(d["passed"]),
+                   final_position_error_m=_maybe_float(d["final_position_error_m"]),
+                   final_angle_error_deg=_maybe_float(d["final_angle_error_deg"]),
+                   worst_tracking_error_m=_maybe_float(d["worst_tracking_error_m"]),
+                   worst_tracking_step=_int(d["worst_tracking_step"]),
+                   first_divergence_step=_maybe_int(d["first_divergence_step"]),
+                   dropped_step=_maybe_int(d["dropped_step"]),
+                   left_world_step=_maybe_int(d["left_world_step"]),
+                   wall_time_s=_float(d["wall_time_s"]), diagnosis=_str(d["diagnosis"]))
+
+
+@dataclass(frozen=True)
 class PlanStats:
     """How a plan was found. A group is None when its level did not run (no roadmap for
     ``vimiqp contacts``, no search when the roadmap found no path, no verification before
@@ -161,6 +203,7 @@ class PlanStats:
     search: SearchStats | None = None
     verification: VerificationStats | None = None
     extra: Mapping[str, Any] = field(default_factory=dict)
+    simulation: SimulationStats | None = None  # --simulate only
 
 
 _ROADMAP_KEYS = tuple(RoadmapStats().to_dict())
@@ -169,7 +212,8 @@ _SEARCH_KEYS = tuple(SearchStats().to_dict())
 
 def stats_to_dict(stats: PlanStats) -> Json:
     """The JSON ``stats`` object: roadmap keys, ``planning_time_s``, search keys,
-    ``verification``, then the extra keys (in the order the planner has always written)."""
+    ``verification``, ``simulation`` (when simulated), then the extra keys (in the order
+    the planner has always written)."""
     out: Json = {}
     if stats.roadmap is not None:
         out |= stats.roadmap.to_dict()
@@ -179,6 +223,8 @@ def stats_to_dict(stats: PlanStats) -> Json:
         out |= stats.search.to_dict()
     if stats.verification is not None:
         out["verification"] = stats.verification.to_dict()
+    if stats.simulation is not None:
+        out["simulation"] = stats.simulation.to_dict()
     return out | {k: v for k, v in stats.extra.items() if k not in out}
 
 
@@ -189,8 +235,9 @@ def stats_from_dict(raw: Mapping[str, Any]) -> PlanStats:
     planning = _take(rest, ("planning_time_s",), _planning_time, _planning_time_dict)
     search = _take(rest, _SEARCH_KEYS, SearchStats.from_dict, SearchStats.to_dict)
     verification = _take(rest, ("verification",), _verification, _verification_dict)
+    simulation = _take(rest, ("simulation",), _simulation, _simulation_dict)
     return PlanStats(planning_time_s=planning, roadmap=roadmap, search=search,
-                     verification=verification, extra=rest)
+                     verification=verification, extra=rest, simulation=simulation)
 
 
 def _take(rest: Json, keys: tuple[str, ...], build: Callable[[Json], T],
@@ -227,6 +274,14 @@ def _verification_dict(verification: VerificationStats) -> Json:
     return {"verification": verification.to_dict()}
 
 
+def _simulation(d: Json) -> SimulationStats:
+    return SimulationStats.from_dict(_mapping(d["simulation"]))
+
+
+def _simulation_dict(simulation: SimulationStats) -> Json:
+    return {"simulation": simulation.to_dict()}
+
+
 def _mapping(value: Any) -> Json:
     if not isinstance(value, dict):
         raise TypeError(f"not a mapping: {value!r}")
@@ -247,6 +302,10 @@ def _float(value: Any) -> float:
 
 def _maybe_float(value: Any) -> float | None:
     return None if value is None else _float(value)
+
+
+def _maybe_int(value: Any) -> int | None:
+    return None if value is None else _int(value)
 
 
 def _bool(value: Any) -> bool:
