@@ -10,6 +10,7 @@ lists what breaks a rule. The rules (docs/design.md, "Module map"):
 - only ``solver`` imports a solver interface (``highspy``, ``pyomo.opt``,
   ``pyomo.solvers``, ``pyomo.contrib``) or names ``SolverFactory``;
 - matplotlib is imported only under ``render``;
+- mujoco is imported only under ``simulate``;
 - only ``cli`` prints: no ``print``, ``click.echo``, ``sys.stdout`` or ``sys.stderr``, and
   no ``rich`` elsewhere.
 """
@@ -151,6 +152,8 @@ def violations(modules: dict[str, Module], package: str = "vimiqp") -> list[str]
                 found.append(f"{m.name} imports the solver interface {imported} (only solver)")
             if stage != "render" and _in(imported, "matplotlib"):
                 found.append(f"{m.name} imports {imported} (matplotlib only in render)")
+            if stage != "simulate" and _in(imported, "mujoco"):
+                found.append(f"{m.name} imports {imported} (mujoco only in simulate)")
             if stage != "cli" and _in(imported, "rich"):
                 found.append(f"{m.name} imports {imported} (printing only in cli)")
         if stage != "solver" and "SolverFactory" in m.uses:

@@ -50,6 +50,8 @@ BROKEN = {
                                      "uses SolverFactory"),
     "matplotlib outside render": ({"pkg/runs.py": "from matplotlib.figure import Figure\n"},
                                   "matplotlib only in render"),
+    "mujoco outside simulate": ({"pkg/runs.py": "def f():\n    import mujoco\n"},
+                                "mujoco only in simulate"),
     "print outside cli": ({"pkg/search.py": "def f():\n    print('hi')\n"}, "prints"),
     "stderr outside cli": ({"pkg/search.py": "import sys\nsys.stderr.write('x')\n"}, "prints"),
 }
@@ -65,5 +67,6 @@ def test_a_broken_rule_is_reported(tmp_path: Path, case: str) -> None:
 def test_the_same_code_in_its_own_stage_is_allowed(tmp_path: Path) -> None:
     files = {"pkg/solver.py": "import highspy\nimport pyomo.environ as pyo\npyo.SolverFactory\n",
              "pkg/render/__init__.py": "", "pkg/render/plot.py": "import matplotlib\n",
+             "pkg/simulate/__init__.py": "", "pkg/simulate/run.py": "import mujoco\n",
              "pkg/cli/__init__.py": "", "pkg/cli/main.py": "import rich\nprint('ok')\n"}
     assert violations(import_graph(_package(tmp_path, files), "pkg"), "pkg") == []

@@ -50,3 +50,8 @@ class GeometryError(VimiqpError):
 
 class SolverError(VimiqpError):
     """The solver is missing or crashed (not: infeasible or out of time)."""
+
+
+class SimulationError(VimiqpError):
+    """A plan cannot be simulated: MuJoCo cannot build its model, or the simulation's
+    options do not fit the plan (e.g. a timestep that does not divide its dt)."""

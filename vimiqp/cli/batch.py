@@ -26,7 +26,7 @@ from vimiqp.runs.batch import BatchJob, BatchRow, check_files, exit_status, run_
 
 STATUS_STYLE = {"solved": "green", "error": "bold red", "bad_input": "bold red",
                 "running": "cyan", "queued": "dim"}
-NUMERIC = ("time (s)", "steps", "contact calls", "final gap")
+NUMERIC = ("time (s)", "steps", "contact calls", "final gap", "sim error (cm)")
 
 
 @click.command("batch")
@@ -45,11 +45,14 @@ NUMERIC = ("time (s)", "steps", "contact calls", "final gap")
 @click.option("--explore", is_flag=True,
               help="Twice the motions per edge, and every proposal kind at every edge.")
 @click.option("--no-render", is_flag=True, help="Do not draw plan.png and plan.gif.")
+@click.option("--simulate", is_flag=True,
+              help="Also run each solved plan in MuJoCo (docs/simulation.md): its figures go "
+                   "to the summary's sim_* columns; the exit status stays the plans'.")
 @click.option("-q", "--quiet", is_flag=True, help="No live table, warnings only.")
 @reports_errors
 def batch(files: tuple[str, ...], jobs: int | None, out: str, time_limit: float | None,
           seed: int | None, solver: str | None, full: bool, max_samples: int | None,
-          explore: bool, no_render: bool, quiet: bool) -> None:
+          explore: bool, no_render: bool, simulate: bool, quiet: bool) -> None:
     """Plan every scenario FILE in parallel worker processes; print and write a summary.
 
     Exit 0 if every scenario is solved (and verified), 1 otherwise, 2 if no file could
@@ -62,7 +65,8 @@ def batch(files: tuple[str, ...], jobs: int | None, out: str, time_limit: float 
         click.echo(row.message, err=True)
     template = BatchJob(file="", out=out, seed=seed, time_limit=time_limit, solver=solver,
                         render=not no_render, incremental=False if full else None,
-                        overrides=(("max_samples", max_samples),), explore=explore)
+                        overrides=(("max_samples", max_samples),), explore=explore,
+                        simulate=simulate)
     workers = jobs or os.cpu_count() or 1
     board = _Board(files, bad)
     todo = [dataclasses.replace(template, file=f) for f in good]
@@ -75,9 +79,9 @@ def batch(files: tuple[str, ...], jobs: int | None, out: str, time_limit: float 
     rows = _in_file_order(files, bad + planned)
     settings = {"files": list(files), "jobs": workers, "time_limit": time_limit, "seed": seed,
                 "solver": solver, "full": full, "render": not no_render,
-                "max_samples": max_samples, "explore": explore}
+                "max_samples": max_samples, "explore": explore, "simulate": simulate}
     json_path, csv_path = write_summary(rows, Path(out), settings)
-    stdout.print(summary_table(rows))
+    stdout.print(summary_table(rows, simulate))
     for row in rows:  # the why of each failure, one line each (too long for a column)
         if row.status != "solved" or not row.verified:
             stdout.print(f"{row.scenario}: {row.status}: {row.message or 'verification failed'}",
@@ -91,17 +95,24 @@ def _in_file_order(files: tuple[str, ...], rows: list[BatchRow]) -> list[BatchRo
     return sorted(rows, key=lambda r: order.get(r.file, len(order)))
 
 
-def summary_table(rows: list[BatchRow]) -> Table:
+def summary_table(rows: list[BatchRow], simulate: bool = False) -> Table:
     """The final table: scenario, status, planning time (s), steps, contact calls,
-    final gap and verify."""
+    final gap and verify; with ``simulate`` also the simulation's final error (cm) and
+    its verdict."""
     table = Table(title="vimiqp batch")
     table.add_column("scenario", no_wrap=True)  # names whole, even in 80 columns
-    for name in ("status", "time (s)", "steps", "contact calls", "final gap", "verify"):
+    names = ("status", "time (s)", "steps", "contact calls", "final gap", "verify")
+    for name in names + (("sim error (cm)", "simulate") if simulate else ()):
         table.add_column(name, justify="right" if name in NUMERIC else "left")
     for r in rows:
-        table.add_row(r.scenario, _styled(r.status), _num(r.time_s, "{:.1f}"), str(r.steps),
-                      str(r.cto_calls), _num(r.gap, "{:.1e}"),
-                      "-" if r.verified is None else ("pass" if r.verified else "[red]FAIL"))
+        cells = [r.scenario, _styled(r.status), _num(r.time_s, "{:.1f}"), str(r.steps),
+                 str(r.cto_calls), _num(r.gap, "{:.1e}"),
+                 "-" if r.verified is None else ("pass" if r.verified else "[red]FAIL")]
+        if simulate:
+            error = None if r.sim_final_error_m is None else 100 * r.sim_final_error_m
+            cells += [_num(error, "{:.2f}"),
+                      "-" if r.sim_passed is None else ("pass" if r.sim_passed else "[red]FAIL")]
+        table.add_row(*cells)
     return table
 
 

@@ -15,7 +15,7 @@ def cli() -> None:
 
 def _register() -> None:
     for module_name in ("validate", "roadmap", "plan", "contacts", "verify", "render", "batch",
-                        "bench"):
+                        "bench", "simulate"):
         try:
             module = __import__(f"vimiqp.cli.{module_name}", fromlist=[module_name])
         except ModuleNotFoundError as exc:

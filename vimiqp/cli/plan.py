@@ -12,6 +12,7 @@ from rich.text import Text
 
 from vimiqp.cli.common import (
     EXIT_NO_PLAN,
+    PLAN_FILES,
     SECONDS,
     SEED,
     fail,
@@ -20,9 +21,11 @@ from vimiqp.cli.common import (
     setup_logging,
     stderr,
 )
-from vimiqp.planfile import Plan, PlanStats, SearchStats
+from vimiqp.planfile import Plan, PlanStats, SearchStats, SimulationStats
 from vimiqp.runs.pipeline import PlanOutcome, plan_to_folder
+from vimiqp.runs.simulation import SIMULATION_FILES
 from vimiqp.scenario.reader import load_scenario
+from vimiqp.simulate.options import SimulationOptions
 
 
 @click.command("plan")
@@ -40,12 +43,15 @@ from vimiqp.scenario.reader import load_scenario
               help="More effort after an exhausted plan: twice the motions per edge, and "
                    "every proposal kind (supported pivots too) at every edge.")
 @click.option("--no-render", is_flag=True, help="Do not draw plan.png and plan.gif.")
+@click.option("--simulate", is_flag=True,
+              help="Also run a solved plan in MuJoCo: stats.simulation, simulation.json and "
+                   "simulation.gif (docs/simulation.md); the exit status stays the plan's.")
 @click.option("-v", "--verbose", count=True, help="Log each edge's outcome.")
 @click.option("-q", "--quiet", is_flag=True, help="No progress display, warnings only.")
 @reports_errors
 def plan(file: str, out: str | None, seed: int | None, time_limit: float | None,
          solver: str | None, full: bool, max_samples: int | None, explore: bool,
-         no_render: bool, verbose: int, quiet: bool) -> None:
+         no_render: bool, simulate: bool, verbose: int, quiet: bool) -> None:
     """Plan the scenario FILE and write OUT/NAME/plan.json (+ plan.png, plan.gif).
 
     Exit 0 when solved, 1 when there is no plan (no_path, infeasible, exhausted, timeout),
@@ -57,25 +63,31 @@ def plan(file: str, out: str | None, seed: int | None, time_limit: float | None,
                                               incremental=False if full else None,
                                               max_samples=max_samples)
     options = options.explored() if explore else options
-    folder = output_dir(out, scenario.name)
-    outcome = _plan_with_progress(scenario, options, folder, not no_render, quiet, started)
+    folder = output_dir(out, scenario.name, PLAN_FILES + (SIMULATION_FILES if simulate else ()))
+    sim_options = SimulationOptions() if simulate else None
+    outcome = _plan_with_progress(scenario, options, folder, not no_render, quiet, started,
+                                  sim_options)
     result = outcome.plan
     click.echo(summary(result, outcome.path, outcome.verification.passed))
+    if result.stats.simulation is not None:
+        click.echo(simulation_line(result.stats.simulation))
     if not outcome.solved:
         fail(f"{scenario.name}: {outcome.failure}", EXIT_NO_PLAN)
 
 
 def _plan_with_progress(scenario: Any, options: Any, folder: Path, render: bool,
-                        quiet: bool, started: float) -> PlanOutcome:
+                        quiet: bool, started: float,
+                        simulate: SimulationOptions | None = None) -> PlanOutcome:
     if quiet or not stderr.is_terminal:
-        return plan_to_folder(scenario, options, folder, render, started_at=started)
+        return plan_to_folder(scenario, options, folder, render, started_at=started,
+                              simulate=simulate)
     with Live(Text("planning ..."), console=stderr, transient=True) as live:
         def progress(event: dict[str, Any]) -> None:
             live.update(Text(
                 f"{scenario.name}: region {event['region']}  steps {event['steps']}  "
                 f"edges tried {event['edges_tried']}  contact calls {event['cto_calls']}  "
                 f"{time.perf_counter() - started:.1f} s"))
-        return plan_to_folder(scenario, options, folder, render, progress, started)
+        return plan_to_folder(scenario, options, folder, render, progress, started, simulate)
 
 
 def summary(result: Plan, path: Path, verified: bool) -> str:
@@ -94,6 +106,16 @@ def summary(result: Plan, path: Path, verified: bool) -> str:
     if result.status != "solved":
         lines.insert(2, "  " + _explored(stats))
     return "\n".join(lines)
+
+
+def simulation_line(sim: SimulationStats) -> str:
+    """The ``--simulate`` line: pass or fail, final error, worst tracking error (cm, deg)."""
+    if sim.final_position_error_m is None or sim.final_angle_error_deg is None:
+        return f"  simulate: FAIL ({sim.diagnosis or 'did not finish'})"
+    worst = sim.worst_tracking_error_m or 0.0
+    return (f"  simulate: {'pass' if sim.passed else 'FAIL'}, final error "
+            f"{100 * sim.final_position_error_m:.2f} cm, {sim.final_angle_error_deg:.2f} deg; "
+            f"worst tracking {100 * worst:.2f} cm at step {sim.worst_tracking_step}")
 
 
 def _verdict(result: Plan, verified: bool) -> str:

@@ -34,6 +34,7 @@ from vimiqp.planfile import FinalCto, SearchStats
 from vimiqp.runs.pipeline import PlanOutcome, plan_to_folder
 from vimiqp.scenario import Pose, Scenario
 from vimiqp.scenario.reader import load_scenario
+from vimiqp.simulate.options import SimulationOptions
 
 log = logging.getLogger(__name__)
 
@@ -42,6 +43,9 @@ ROW_STATUSES = ("solved", "no_path", "infeasible", "exhausted", "timeout", "erro
                 "bad_input")
 CSV_COLUMNS = ("scenario", "file", "status", "time_s", "steps", "cto_calls", "gap",
                "objective", "verified", "message", "plan")
+# --simulate: the simulation's figures (docs/simulation.md), after the other columns
+SIMULATION_COLUMNS = ("sim_passed", "sim_final_error_m", "sim_final_angle_deg",
+                      "sim_worst_tracking_m", "sim_divergence_step", "sim_time_s")
 Event = dict[str, Any]
 OnEvent = Callable[[Event], None]
 TERMINATE_GRACE_S = 3.0  # a worker inside a solver call sees SIGTERM only when it returns
@@ -67,6 +71,7 @@ doubles the motions per edge and turns on every proposal kind."""
     overrides: tuple[tuple[str, Any], ...] = ()
     out_is_folder: bool = False
     explore: bool = False  # PlannerOptions.explored(), after the overrides
+    simulate: bool = False  # also run a solved plan in MuJoCo (default SimulationOptions)
 
     def folder(self, name: str) -> Path:
         """Where the plan of scenario ``name`` goes."""
@@ -89,9 +94,20 @@ class BatchRow:
     verified: bool | None = None
     message: str = ""
     plan: str | None = None
+    sim_passed: bool | None = None  # --simulate: None when not simulated
+    sim_final_error_m: float | None = None
+    sim_final_angle_deg: float | None = None
+    sim_worst_tracking_m: float | None = None
+    sim_divergence_step: int | None = None
+    sim_time_s: float | None = None
 
     def as_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
+        """Every field; the simulation's only when the row was simulated."""
+        out = dataclasses.asdict(self)
+        if self.sim_passed is None:
+            for name in SIMULATION_COLUMNS:
+                del out[name]
+        return out
 
 
 def row_from_outcome(file: str, outcome: PlanOutcome) -> BatchRow:
@@ -99,11 +115,20 @@ def row_from_outcome(file: str, outcome: PlanOutcome) -> BatchRow:
     result = outcome.plan
     search = result.stats.search or SearchStats()
     final = search.final_cto or FinalCto()
-    return BatchRow(scenario=result.scenario, file=file, status=result.status,
-                    time_s=result.stats.planning_time_s, steps=len(result.steps),
-                    cto_calls=search.cto_calls, gap=final.gap, objective=final.objective,
-                    verified=outcome.verification.passed, message=result.message,
-                    plan=str(outcome.path))
+    row = BatchRow(scenario=result.scenario, file=file, status=result.status,
+                   time_s=result.stats.planning_time_s, steps=len(result.steps),
+                   cto_calls=search.cto_calls, gap=final.gap, objective=final.objective,
+                   verified=outcome.verification.passed, message=result.message,
+                   plan=str(outcome.path))
+    sim = result.stats.simulation
+    if sim is None:
+        return row
+    return dataclasses.replace(row, sim_passed=sim.passed,
+                               sim_final_error_m=sim.final_position_error_m,
+                               sim_final_angle_deg=sim.final_angle_error_deg,
+                               sim_worst_tracking_m=sim.worst_tracking_error_m,
+                               sim_divergence_step=sim.first_divergence_step,
+                               sim_time_s=sim.wall_time_s)
 
 
 def plan_job(job: BatchJob, events: Any = None) -> BatchRow:
@@ -123,8 +148,9 @@ def plan_job(job: BatchJob, events: Any = None) -> BatchRow:
         scenario, options = job_inputs(job, scenario)
         folder = job.folder(scenario.name)
         folder.mkdir(parents=True, exist_ok=True)
-        return row_from_outcome(job.file, plan_to_folder(scenario, options, folder,
-                                                         job.render, progress))
+        simulate = SimulationOptions() if job.simulate else None
+        return row_from_outcome(job.file, plan_to_folder(scenario, options, folder, job.render,
+                                                         progress, simulate=simulate))
     except VimiqpError as exc:
         return BatchRow(scenario.name, job.file, "error", message=one_line(exc))
     except Exception as exc:  # a planner bug must cost one row, not the batch
@@ -341,7 +367,9 @@ def write_summary(rows: Sequence[BatchRow], folder: Path,
     """Write ``folder/summary.json`` and ``folder/summary.csv``, each atomically."""
     json_path = write_json_atomic(summary_dict(rows, settings), folder / "summary.json")
     buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=CSV_COLUMNS, lineterminator="\n")
+    simulated = any(r.sim_passed is not None for r in rows)
+    columns = CSV_COLUMNS + (SIMULATION_COLUMNS if simulated else ())
+    writer = csv.DictWriter(buffer, fieldnames=columns, lineterminator="\n", restval="")
     writer.writeheader()
     for row in rows:
         writer.writerow({k: "" if v is None else v for k, v in row.as_dict().items()})

@@ -1,6 +1,7 @@
 """One scenario into its output folder: what ``vimiqp plan`` does after reading its options.
 
-Plan, verify independently, record the verification in ``stats.verification``, write
+Plan, verify independently, record the verification in ``stats.verification``, and with
+``--simulate`` run the plan in MuJoCo and record it in ``stats.simulation``; write
 ``plan.json`` atomically and draw the pictures (atomically too). Nothing here prints.
 """
 
@@ -14,9 +15,13 @@ from typing import Any
 
 import numpy as np
 
+from vimiqp.errors import PlanFileError, SimulationError
 from vimiqp.options import PlannerOptions
-from vimiqp.planfile import Plan, VerificationStats, write_plan
+from vimiqp.planfile import Plan, SimulationStats, VerificationStats, write_plan
+from vimiqp.runs.simulation import simulate_to_folder
 from vimiqp.scenario import Scenario
+from vimiqp.simulate.options import SimulationOptions
+from vimiqp.simulate.result import Simulation
 from vimiqp.verify import Verification, verify_plan
 
 __all__ = ["PlanOutcome", "finish_plan", "plan_to_folder", "verification_stats"]
@@ -24,11 +29,13 @@ __all__ = ["PlanOutcome", "finish_plan", "plan_to_folder", "verification_stats"]
 
 @dataclass(frozen=True)
 class PlanOutcome:
-    """One planned scenario: the plan (with ``stats.verification``), its check and file."""
+    """One planned scenario: the plan (with ``stats.verification``), its check and file,
+    and its simulation (None: not asked for, or nothing to simulate)."""
 
     plan: Plan
     verification: Verification
     path: Path
+    simulation: Simulation | None = None
 
     @property
     def solved(self) -> bool:
@@ -48,28 +55,43 @@ class PlanOutcome:
 
 def plan_to_folder(scenario: Scenario, options: PlannerOptions, folder: Path, render: bool,
                    progress: Callable[[dict[str, Any]], None] | None = None,
-                   started_at: float | None = None) -> PlanOutcome:
+                   started_at: float | None = None,
+                   simulate: SimulationOptions | None = None) -> PlanOutcome:
     """Plan, verify, write ``folder/plan.json`` (atomically) and, if ``render``, the
     storyboard ``plan.png`` and animation ``plan.gif`` (both atomic too).
 
     The time limit counts from ``started_at`` (``time.perf_counter()``; default: now), so a
-    command can count its own start-up (importing pyomo takes about a second)."""
+    command can count its own start-up (importing pyomo takes about a second). With
+    ``simulate``, a solved plan is also run in MuJoCo (``finish_plan``)."""
     from vimiqp.search.forward import plan as run_planner  # pyomo loads only when planning
 
     result = run_planner(scenario, options, np.random.default_rng(options.seed), progress,
                          started_at)
-    return finish_plan(result, scenario, folder, render)
+    return finish_plan(result, scenario, folder, render, simulate)
 
 
-def finish_plan(result: Plan, scenario: Scenario, folder: Path, render: bool) -> PlanOutcome:
+def finish_plan(result: Plan, scenario: Scenario, folder: Path, render: bool,
+                simulate: SimulationOptions | None = None) -> PlanOutcome:
     """Verify a plan, write ``folder/plan.json`` (atomically) and, if ``render``, draw
-    ``plan.png`` and ``plan.gif``."""
+    ``plan.png`` and ``plan.gif``. With ``simulate``, a plan with steps is also run in
+    MuJoCo: ``stats.simulation``, ``simulation.json`` and (if ``render``)
+    ``simulation.gif``. The plan records the scenario's finger force limit."""
     verification = verify_plan(result, scenario)
     stats = dataclasses.replace(result.stats, verification=verification_stats(verification))
-    result = dataclasses.replace(result, stats=stats)
+    result = dataclasses.replace(result, stats=stats,
+                                 finger_max_force=scenario.fingers.max_force)
     if result.status == "solved" and not verification.passed:  # never call it solved
         result = dataclasses.replace(
             result, message=f"verification failed: {verification.failed_rules()}")
+    simulation = None
+    if simulate is not None and result.status == "solved" and result.steps:
+        try:
+            simulation = simulate_to_folder(result, simulate, folder, render, scenario)
+            record = simulation.stats()
+        except (PlanFileError, SimulationError) as exc:  # the plan is still worth its file
+            record = SimulationStats(passed=False, diagnosis=f"not simulated: {exc}")
+        result = dataclasses.replace(result, stats=dataclasses.replace(
+            result.stats, simulation=record))
     path = write_plan(result, folder / "plan.json")
     if render:
         from vimiqp.render.animation import draw_animation  # matplotlib only when drawing
@@ -77,7 +99,7 @@ def finish_plan(result: Plan, scenario: Scenario, folder: Path, render: bool) ->
 
         draw_storyboard(result, folder / "plan.png")
         draw_animation(result, folder / "plan.gif")
-    return PlanOutcome(result, verification, path)
+    return PlanOutcome(result, verification, path, simulation)
 
 
 def verification_stats(verification: Verification) -> VerificationStats:
