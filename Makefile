@@ -5,7 +5,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
-.PHONY: install upgrade plan test test-fast lint scenarios regression-update roadmap-bench cto-bench bench clean
+.PHONY: install upgrade plan test test-fast lint scenarios simulate-suite regression-update roadmap-bench cto-bench bench clean
 
 install: $(STAMP)
 
@@ -44,6 +44,12 @@ lint: install
 # Exits non-zero while any scenario is not solved and verified.
 scenarios: install
 	$(BIN)/vimiqp batch scenarios/*.yaml
+
+# Plans every scenario (as `make scenarios`, no pictures) and executes each plan in MuJoCo:
+# the table of docs/simulation.md, in outputs/simulation/suite.{md,json}. PLANS=DIR reuses
+# a batch's plans (DIR/NAME/plan.json) instead of planning.
+simulate-suite: install
+	$(BIN)/python benchmarks/simulate_suite.py $(if $(PLANS),--plans $(PLANS))
 
 # Re-plans every scenario and rewrites tests/regression/baseline.json (review the diff).
 regression-update: install

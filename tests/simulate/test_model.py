@@ -140,3 +140,11 @@ def test_the_simulation_record_round_trips_in_stats(tmp_path: Path) -> None:
     assert isinstance(back, SimulationStats) and back == sim.stats()
     assert back.passed and back.worst_tracking_error_m is not None
     assert json.loads(json.dumps(sim.as_dict()))["format"] == "vimiqp.simulation/1"
+
+
+def test_the_same_plan_simulates_the_same() -> None:
+    """Determinism: two runs of one plan give the same knots, bit for bit (only the wall
+    time differs)."""
+    plan = P.forces_scaled(P.carried(steps=6, rise=0.01), 0.5)
+    first, second = simulate_plan(plan), simulate_plan(plan)
+    assert first.knots == second.knots and first.diagnosis == second.diagnosis

@@ -17,7 +17,6 @@ import numpy as np
 from matplotlib.animation import PillowWriter
 from matplotlib.artist import Artist
 from matplotlib.axes import Axes
-from matplotlib.lines import Line2D
 from matplotlib.patches import Polygon
 
 from vimiqp.fileio import atomic_path
@@ -62,7 +61,8 @@ def _draw_simulated(ax: Axes, plan: Plan, simulation: Simulation, t: float,
         arrow = style.draw_arrow(ax, fingers[c], f.simulated_force, scale, SIMULATED, zorder=7.5)
         if arrow is not None:
             artists.append(arrow)
-    label = (f"simulated (blue): step {knot.step}, tracking error "
+    verdict = "ends within tolerance" if simulation.passed else "misses the goal"
+    label = (f"simulated (blue, {verdict}): step {knot.step}, tracking error "
              f"{100 * knot.tracking_error:.1f} cm")
     return artists, label
 
@@ -75,10 +75,6 @@ def draw_simulation(plan: Plan, simulation: Simulation, path: Path, fps: int = 1
     times = frame_times(plan, fps, max_frames)
     scale = style.force_scale(plan)
     fig, ax = _figure(plan)
-    verdict = "ends within tolerance" if simulation.passed else "misses the goal"
-    fig.legend(handles=[Line2D([], [], color=style.OBJECT_EDGE, label="planned"),
-                        Line2D([], [], color=SIMULATED, label=f"simulated: {verdict}")],
-               loc="lower center", ncol=2, fontsize=7, frameon=False)
     with atomic_path(path) as tmp:
         writer = PillowWriter(fps=fps)
         with writer.saving(fig, tmp, dpi=DPI):
