@@ -32,7 +32,7 @@ SEED = 0
 WORKERS = 2  # CI machines have 2 cores: two plans at a time halve the wall time
 # Decisions depend only on the scenario, options and seed (the clock only ends a command),
 # so the limit is generous: a loaded machine takes longer but plans the same.
-DISCOVERY_LIMIT_S = 300.0
+DISCOVERY_LIMIT_S = 600.0  # the corridor took 270 s at a load of 5 on 2 cores
 TIMEOUT_LIMIT_S = 20.0
 # Stated tolerances of the comparison (tests/regression/test_scenarios.py): a value may
 # differ by the larger of `rel` x baseline and `abs`. Steps and calls are exact; the final

@@ -5,7 +5,9 @@ machine eleven times slower) and the plans are compared step by step, exactly: n
 the search or of a contact call may depend on the clock (issue #14). One sagittal and one
 traversal scenario. The time limit is generous, as the clock may only end a command.
 Before the work budgets (commit ca6f7e1), the corridor's plan changed at step 64 under
-this test; with a fourfold slowdown it did not, hence ten."""
+this test; with a fourfold slowdown it did not, hence ten. Since issue #13's stricter
+physics the corridor makes 65 contact calls (about a minute idle, ten slowed), so the
+sagittal case is now the unpeg (13 calls)."""
 
 from __future__ import annotations
 
@@ -48,7 +50,7 @@ def _slowed(monkeypatch: pytest.MonkeyPatch) -> list[float]:
     return slept
 
 
-@pytest.mark.parametrize("name", ["corridor.yaml", "unpeg-traversal.yaml"])
+@pytest.mark.parametrize("name", ["unpeg.yaml", "unpeg-traversal.yaml"])
 def test_a_slower_solver_gives_the_same_plan(monkeypatch: pytest.MonkeyPatch,
                                              name: str) -> None:
     fast = _plan(name)
