@@ -4,7 +4,8 @@
 worker processes (spawn/forkserver context, so no solver state is shared by forking):
 each file becomes one ``BatchRow``, whatever happens to it. A bad file is a ``bad_input``
 row, a worker exception an ``error`` row with its one-line message, a worker process that
-dies is retried once alone and then an ``error`` row; the other scenarios go on.
+dies is retried once alone and then an ``error`` row; the other scenarios go on. A work
+function may return a ``Delivery`` whose files this process writes (``runs.transfer``).
 
 Nothing here prints: progress goes to an ``on_event`` callback, logs to ``logging``.
 """
@@ -18,6 +19,7 @@ import logging
 import multiprocessing
 import os
 import signal
+import threading
 import time
 import traceback
 from collections.abc import Callable, Sequence
@@ -25,7 +27,7 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any, NoReturn, Protocol
 
 from vimiqp.errors import ScenarioError, VimiqpError
 from vimiqp.fileio import write_json_atomic, write_text_atomic
@@ -44,6 +46,7 @@ CSV_COLUMNS = ("scenario", "file", "status", "time_s", "steps", "cto_calls", "ga
                "objective", "verified", "message", "plan")
 Event = dict[str, Any]
 OnEvent = Callable[[Event], None]
+Values = tuple[tuple[str, Any], ...]  # a sweep's (key, value) pairs, in the sweep's order
 TERMINATE_GRACE_S = 3.0  # a worker inside a solver call sees SIGTERM only when it returns
 
 
@@ -54,7 +57,9 @@ class BatchJob:
     ``time_limit`` is seconds for the whole plan; ``out`` the folder that gets NAME/, or,
     with ``out_is_folder``, the folder of the plan itself. ``goal`` (m, m, rad) replaces
     the scenario's goal; ``overrides`` are further planner options (name, value); ``explore``
-doubles the motions per edge and turns on every proposal kind."""
+    doubles the motions per edge and turns on every proposal kind. ``scenario``, when set,
+    is the scenario already read and checked (``file`` then only names it); ``values`` are
+    the sweep's values of this run and ``run_key`` its identity (``vimiqp.runs.sweep``)."""
 
     file: str
     out: str = "outputs"
@@ -67,16 +72,30 @@ doubles the motions per edge and turns on every proposal kind."""
     overrides: tuple[tuple[str, Any], ...] = ()
     out_is_folder: bool = False
     explore: bool = False  # PlannerOptions.explored(), after the overrides
+    scenario: Scenario | None = None
+    values: Values = ()
+    run_key: str = ""
 
     def folder(self, name: str) -> Path:
         """Where the plan of scenario ``name`` goes."""
         return Path(self.out) if self.out_is_folder else Path(self.out) / name
 
+    @property
+    def name(self) -> str:
+        """The scenario's name (the file's stem until the file is read)."""
+        return self.scenario.name if self.scenario is not None else Path(self.file).stem
+
+    def error_row(self, message: str) -> BatchRow:
+        """The ``error`` row of this job (a worker that died, a result that was lost)."""
+        return BatchRow(self.name, self.file, "error", message=message, values=self.values)
+
 
 @dataclass(frozen=True)
 class BatchRow:
     """The outcome of one job. ``status`` is a plan status, ``error`` or ``bad_input``;
-    ``time_s`` the planner's own planning time (s); ``verified`` None without a plan."""
+    ``time_s`` the planner's own planning time (s); ``verified`` None without a plan;
+    ``values`` the sweep's values of the run; ``resumed`` that ``--resume`` found the plan
+    already made (the row is read from it)."""
 
     scenario: str
     file: str
@@ -89,9 +108,18 @@ class BatchRow:
     verified: bool | None = None
     message: str = ""
     plan: str | None = None
+    values: Values = ()
+    resumed: bool = False
 
     def as_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
+        return dataclasses.asdict(self) | {"values": dict(self.values)}
+
+
+class Delivery(Protocol):
+    """What a work function may return instead of a row: ``deliver`` writes its files here,
+    in the batch's own process, and returns the row."""
+
+    def deliver(self) -> BatchRow: ...
 
 
 def row_from_outcome(file: str, outcome: PlanOutcome) -> BatchRow:
@@ -112,7 +140,7 @@ def plan_job(job: BatchJob, events: Any = None) -> BatchRow:
 
     ``events`` is a queue (or None) that gets ``{"file", "kind": "progress", ...}``."""
     try:
-        scenario = load_scenario(job.file)
+        scenario = job.scenario if job.scenario is not None else load_scenario(job.file)
     except ScenarioError as exc:
         return BatchRow(Path(job.file).stem, job.file, "bad_input", message=str(exc))
 
@@ -123,14 +151,16 @@ def plan_job(job: BatchJob, events: Any = None) -> BatchRow:
         scenario, options = job_inputs(job, scenario)
         folder = job.folder(scenario.name)
         folder.mkdir(parents=True, exist_ok=True)
-        return row_from_outcome(job.file, plan_to_folder(scenario, options, folder,
-                                                         job.render, progress))
+        row = row_from_outcome(job.file, plan_to_folder(scenario, options, folder,
+                                                        job.render, progress))
+        return dataclasses.replace(row, values=job.values)
     except VimiqpError as exc:
-        return BatchRow(scenario.name, job.file, "error", message=one_line(exc))
+        return BatchRow(scenario.name, job.file, "error", message=one_line(exc),
+                        values=job.values)
     except Exception as exc:  # a planner bug must cost one row, not the batch
         log.debug("planning %s crashed:\n%s", job.file, traceback.format_exc())
         return BatchRow(scenario.name, job.file, "error",
-                        message=f"{type(exc).__name__}: {one_line(exc)}")
+                        message=f"{type(exc).__name__}: {one_line(exc)}", values=job.values)
 
 
 def job_inputs(job: BatchJob, scenario: Scenario) -> tuple[Scenario, PlannerOptions]:
@@ -176,28 +206,31 @@ def check_files(files: Sequence[str]) -> tuple[list[BatchRow], list[str]]:
     return bad, good
 
 
+Work = Callable[[BatchJob, Any], BatchRow | Delivery]
+WORKER_DIED = "the worker process died (killed, out of memory or a crash in native code)"
+
+
 def run_batch(jobs: Sequence[BatchJob], workers: int, on_event: OnEvent | None = None,
-              work: Callable[[BatchJob, Any], BatchRow] = plan_job) -> list[BatchRow]:
+              work: Work = plan_job) -> list[BatchRow]:
     """Run every job in ``workers`` processes; one row per job, in the jobs' order.
 
-    ``on_event`` gets ``{"file", "kind": "started" | "progress" | "done", ...}`` in this
-    process ("done" carries the ``row``). A KeyboardInterrupt stops the workers (SIGTERM,
-    then SIGKILL after a grace period) and propagates. ``work`` must be a module-level
-    function (it is pickled into the workers)."""
+    ``on_event`` gets ``{"job": index, "file", "kind": "started" | "progress" | "done",
+    ...}`` in this process ("done" carries the ``row``). A ``Delivery`` is delivered (its
+    files written) here as soon as its job ends. A KeyboardInterrupt stops the workers
+    (SIGTERM, then SIGKILL after a grace period) and propagates. ``work`` must be a
+    module-level function (it is pickled into the workers)."""
     rows: dict[int, BatchRow] = {}
     lost = _run_pool(list(enumerate(jobs)), workers, on_event, work, rows)
     for index, job in lost:  # alone in its own pool, so a crash is blamed on its own job
         for _, dead in _run_pool([(index, job)], 1, on_event, work, rows):
-            rows[index] = BatchRow(Path(dead.file).stem, dead.file, "error",
-                                   message="the worker process died (killed, out of memory "
-                                           "or a crash in native code), twice")
-            _emit(on_event, {"file": dead.file, "kind": "done", "row": rows[index]})
+            rows[index] = dead.error_row(f"{WORKER_DIED}, twice")
+            _emit(on_event, {"job": index, "file": dead.file, "kind": "done",
+                             "row": rows[index]})
     return [rows[i] for i in range(len(jobs))]
 
 
 def _run_pool(items: list[tuple[int, BatchJob]], workers: int, on_event: OnEvent | None,
-              work: Callable[[BatchJob, Any], BatchRow], rows: dict[int, BatchRow]
-              ) -> list[tuple[int, BatchJob]]:
+              work: Work, rows: dict[int, BatchRow]) -> list[tuple[int, BatchJob]]:
     """Run ``items`` in one pool, filling ``rows``; return the items lost to a dead worker."""
     ctx = multiprocessing.get_context("spawn")  # no forked copies of solver state
     lost: list[tuple[int, BatchJob]] = []
@@ -207,9 +240,9 @@ def _run_pool(items: list[tuple[int, BatchJob]], workers: int, on_event: OnEvent
                                        mp_context=ctx, initializer=_init_worker,
                                        initargs=(logging.getLogger().getEffectiveLevel(),))
         try:
-            futures = {executor.submit(_run_in_worker, work, job, events): (i, job)
+            futures = {executor.submit(_run_in_worker, work, job, _Tagged(events, i)): (i, job)
                        for i, job in items}
-            pending: set[Future[BatchRow]] = set(futures)
+            pending: set[Future[BatchRow | Delivery]] = set(futures)
             while pending:
                 done, pending = wait(pending, timeout=0.25, return_when=FIRST_COMPLETED)
                 _drain(events, on_event)
@@ -220,7 +253,8 @@ def _run_pool(items: list[tuple[int, BatchJob]], workers: int, on_event: OnEvent
                         lost.append((index, job))
                         continue
                     rows[index] = row
-                    _emit(on_event, {"file": job.file, "kind": "done", "row": row})
+                    _emit(on_event, {"job": index, "file": job.file, "kind": "done",
+                                     "row": row})
             _drain(events, on_event)
         except BaseException:
             _stop_workers(executor)
@@ -229,15 +263,26 @@ def _run_pool(items: list[tuple[int, BatchJob]], workers: int, on_event: OnEvent
     return lost
 
 
-def _collect(future: Future[BatchRow], job: BatchJob) -> BatchRow | None:
-    """The row of a finished future; None when its worker process died."""
+def _collect(future: Future[BatchRow | Delivery], job: BatchJob) -> BatchRow | None:
+    """The row of a finished future (its files delivered); None when its worker died."""
     try:
-        return future.result()
+        result = future.result()
     except BrokenProcessPool:
         return None
     except Exception as exc:  # e.g. a result that cannot be pickled back
-        return BatchRow(Path(job.file).stem, job.file, "error",
-                        message=f"{type(exc).__name__}: {one_line(exc)}")
+        return job.error_row(f"{type(exc).__name__}: {one_line(exc)}")
+    return result if isinstance(result, BatchRow) else result.deliver()
+
+
+@dataclass(frozen=True)
+class _Tagged:
+    """The events queue as one job's worker sees it: every event names the job's index."""
+
+    queue: Any
+    index: int
+
+    def put(self, event: Event) -> None:
+        self.queue.put({"job": self.index, **event})
 
 
 def _drain(events: Any, on_event: OnEvent | None) -> None:
@@ -304,11 +349,11 @@ def _leave(code: int) -> NoReturn:
 
 def _raise_terminated(signum: int, frame: Any) -> None:
     logging.disable(logging.CRITICAL)  # libraries log their unwinding; the worker is ending
+    threading.excepthook = lambda args: None  # and their threads fail (pyomo's tee readers)
     raise _Terminated
 
 
-def _run_in_worker(work: Callable[[BatchJob, Any], BatchRow], job: BatchJob,
-                   events: Any) -> BatchRow:
+def _run_in_worker(work: Work, job: BatchJob, events: Any) -> BatchRow | Delivery:
     signal.signal(signal.SIGTERM, _raise_terminated)
     try:
         events.put({"file": job.file, "kind": "started"})
@@ -341,7 +386,8 @@ def write_summary(rows: Sequence[BatchRow], folder: Path,
     """Write ``folder/summary.json`` and ``folder/summary.csv``, each atomically."""
     json_path = write_json_atomic(summary_dict(rows, settings), folder / "summary.json")
     buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=CSV_COLUMNS, lineterminator="\n")
+    writer = csv.DictWriter(buffer, fieldnames=CSV_COLUMNS, lineterminator="\n",
+                            extrasaction="ignore")  # a sweep's values: runs.summary
     writer.writeheader()
     for row in rows:
         writer.writerow({k: "" if v is None else v for k, v in row.as_dict().items()})
