@@ -239,3 +239,13 @@ def test_scheduler_without_dask_is_one_clear_error(monkeypatch: pytest.MonkeyPat
     monkeypatch.setitem(sys.modules, "distributed", None)  # import distributed fails
     with pytest.raises(EngineError, match=r"pip install 'vimiqp\[dask\]'"):
         run_dask([BatchJob(file="a.yaml")], "local", 1)
+
+
+def test_an_unreachable_scheduler_is_one_clear_error(monkeypatch: pytest.MonkeyPatch) -> None:
+    pytest.importorskip("distributed")
+    from vimiqp.runs import dask_engine
+
+    monkeypatch.setattr(dask_engine, "CONNECT_TIMEOUT_S", 0.5)
+    with pytest.raises(dask_engine.EngineError) as info:
+        dask_engine.run_dask([BatchJob(file="a.yaml")], "tcp://127.0.0.1:9", 1)
+    assert str(info.value).startswith("--scheduler tcp://127.0.0.1:9: cannot connect")

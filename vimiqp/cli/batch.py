@@ -185,8 +185,9 @@ def summary_table(rows: list[BatchRow]) -> Table:
     keys = value_keys(rows)
     table = Table(title="vimiqp batch")
     table.add_column("scenario", no_wrap=True)  # names whole, even in 80 columns
-    for name in (*keys, "status", "time (s)", "steps", "contact calls", "final gap",
-                 "verify"):
+    for key in keys:  # the swept keys whole too; the numbers' headers wrap instead
+        table.add_column(key, no_wrap=True)
+    for name in ("status", "time (s)", "steps", "contact calls", "final gap", "verify"):
         table.add_column(name, justify="right" if name in NUMERIC else "left")
     for r in rows:
         values = dict(r.values)
