@@ -241,6 +241,7 @@ def test_scheduler_without_dask_is_one_clear_error(monkeypatch: pytest.MonkeyPat
         run_dask([BatchJob(file="a.yaml")], "local", 1)
 
 
+@pytest.mark.slow  # about 1 s: importing distributed, then the connection times out
 def test_an_unreachable_scheduler_is_one_clear_error(monkeypatch: pytest.MonkeyPatch) -> None:
     pytest.importorskip("distributed")
     from vimiqp.runs import dask_engine
