@@ -17,7 +17,8 @@ from click.testing import CliRunner
 
 from tests.scenes import square_in_box
 from vimiqp.cli.main import cli
-from vimiqp.runs.batch import BatchJob, BatchRow, exit_status, plan_job, run_batch, write_summary
+from vimiqp.runs.batch import BatchJob, BatchRow, exit_status, plan_job, run_batch
+from vimiqp.runs.summary import write_summary
 
 
 def _rest(name: str) -> str:

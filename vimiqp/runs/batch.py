@@ -12,9 +12,7 @@ Nothing here prints: progress goes to an ``on_event`` callback, logs to ``loggin
 
 from __future__ import annotations
 
-import csv
 import dataclasses
-import io
 import logging
 import multiprocessing
 import os
@@ -30,7 +28,6 @@ from pathlib import Path
 from typing import Any, NoReturn, Protocol
 
 from vimiqp.errors import ScenarioError, VimiqpError
-from vimiqp.fileio import write_json_atomic, write_text_atomic
 from vimiqp.options import PlannerOptions
 from vimiqp.planfile import FinalCto, SearchStats
 from vimiqp.runs.pipeline import PlanOutcome, plan_to_folder
@@ -398,26 +395,3 @@ def exit_status(rows: Sequence[BatchRow]) -> int:
     if all(r.status == "bad_input" for r in rows):
         return 2
     return 1
-
-
-def summary_dict(rows: Sequence[BatchRow], settings: dict[str, Any]) -> dict[str, Any]:
-    """The JSON of ``summary.json``: the batch's settings, status counts and rows."""
-    counts = {s: sum(r.status == s for r in rows) for s in ROW_STATUSES}
-    return {"format": SUMMARY_FORMAT, "settings": settings,
-            "counts": {k: v for k, v in counts.items() if v},
-            "rows": [r.as_dict() for r in rows]}
-
-
-def write_summary(rows: Sequence[BatchRow], folder: Path,
-                  settings: dict[str, Any]) -> tuple[Path, Path]:
-    """Write ``folder/summary.json`` and ``folder/summary.csv``, each atomically."""
-    json_path = write_json_atomic(summary_dict(rows, settings), folder / "summary.json")
-    buffer = io.StringIO()
-    simulated = any(r.sim_passed is not None for r in rows)
-    columns = CSV_COLUMNS + (SIMULATION_COLUMNS if simulated else ())
-    writer = csv.DictWriter(buffer, fieldnames=columns, lineterminator="\n", restval="",
-                            extrasaction="ignore")  # a sweep's values: runs.summary
-    writer.writeheader()
-    for row in rows:
-        writer.writerow({k: "" if v is None else v for k, v in row.as_dict().items()})
-    return json_path, write_text_atomic(buffer.getvalue(), folder / "summary.csv")

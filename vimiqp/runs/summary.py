@@ -23,7 +23,13 @@ from pathlib import Path
 from typing import Any
 
 from vimiqp.fileio import write_json_atomic, write_text_atomic
-from vimiqp.runs.batch import CSV_COLUMNS, BatchRow, summary_dict
+from vimiqp.runs.batch import (
+    CSV_COLUMNS,
+    ROW_STATUSES,
+    SIMULATION_COLUMNS,
+    SUMMARY_FORMAT,
+    BatchRow,
+)
 
 __all__ = ["GROUP_COLUMNS", "Group", "group_rows", "success", "value_keys",
            "write_sweep_summary"]
@@ -94,11 +100,12 @@ def write_sweep_summary(rows: Sequence[BatchRow], folder: Path, settings: dict[s
                                            "groups": [g.as_dict() for g in groups]}
     json_path = write_json_atomic(data, folder / "summary.json")
     keys = value_keys(rows)
-    columns = (CSV_COLUMNS[0], *keys, *CSV_COLUMNS[1:])
+    simulated = SIMULATION_COLUMNS if any(r.sim_passed is not None for r in rows) else ()
+    columns = (CSV_COLUMNS[0], *keys, *CSV_COLUMNS[1:], *simulated)
     table = []
     for row in rows:
         fields = row.as_dict()
-        table.append({**{k: v for k, v in fields.items() if k in CSV_COLUMNS},
+        table.append({**{k: _cell(v) for k, v in fields.items() if k in columns},
                       **{k: _cell(v) for k, v in row.values}})
     csv_path = write_text_atomic(_csv(columns, table), folder / "summary.csv")
     group_table = [g.as_dict() | {"value": _cell(g.value)} for g in groups]
@@ -118,3 +125,26 @@ def _csv(columns: Sequence[str], table: list[dict[str, Any]]) -> str:
 def _cell(value: Any) -> Any:
     """A value in a CSV cell: scalars as they are, lists and mappings as JSON."""
     return json.dumps(value, separators=(",", ":")) if isinstance(value, list | dict) else value
+
+
+def summary_dict(rows: Sequence[BatchRow], settings: dict[str, Any]) -> dict[str, Any]:
+    """The JSON of ``summary.json``: the batch's settings, status counts and rows."""
+    counts = {s: sum(r.status == s for r in rows) for s in ROW_STATUSES}
+    return {"format": SUMMARY_FORMAT, "settings": settings,
+            "counts": {k: v for k, v in counts.items() if v},
+            "rows": [r.as_dict() for r in rows]}
+
+
+def write_summary(rows: Sequence[BatchRow], folder: Path,
+                  settings: dict[str, Any]) -> tuple[Path, Path]:
+    """Write ``folder/summary.json`` and ``folder/summary.csv``, each atomically."""
+    json_path = write_json_atomic(summary_dict(rows, settings), folder / "summary.json")
+    buffer = io.StringIO()
+    simulated = any(r.sim_passed is not None for r in rows)
+    columns = CSV_COLUMNS + (SIMULATION_COLUMNS if simulated else ())
+    writer = csv.DictWriter(buffer, fieldnames=columns, lineterminator="\n", restval="",
+                            extrasaction="ignore")  # a sweep's values: runs.summary
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: "" if v is None else v for k, v in row.as_dict().items()})
+    return json_path, write_text_atomic(buffer.getvalue(), folder / "summary.csv")
