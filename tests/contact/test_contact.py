@@ -212,10 +212,12 @@ def test_final_cost_solve_is_optimal_and_no_worse_than_feasibility() -> None:
 @pytest.mark.slow
 def test_final_cost_of_a_20_step_pivot_is_proven() -> None:
     """The pivot against the floor: floor forces, friction and regrasps all trade against
-    the fingers' forces. Proven within the 1e-3 gap (measured 29 s; limit 120 s so that a
-    slower machine does not turn the deterministic search into a time-out)."""
+    the fingers' forces. Proven within the 1e-3 gap (measured 29 s before issue #13's
+    finger sweeps, which may solve it again; limit 600 s so that a slower or loaded
+    machine does not turn the deterministic search into a time-out: at a load of 5 it
+    took more than 120 s)."""
     P = build_problem(_scenario(), _pivot(20, 30.0), PlannerOptions(), with_cost=True)
-    best = solve_cto(P, 120.0)
+    best = solve_cto(P, 600.0)
     assert best.status == "feasible" and best.solution is not None and best.polished
     assert best.gap is not None and best.gap <= 1e-3
     assert best.lower_bound is not None and best.lower_bound <= best.objective

@@ -12,11 +12,11 @@ import numpy as np
 import pytest
 
 from tests.paths import SCENARIOS
+from tests.scenes import square_in_box
 from vimiqp.geometry.collision import free_space
 from vimiqp.motion.sampling import first_collision, knots, pivot_motion, vertex_supports
 from vimiqp.scenario.reader import load_scenario
 from vimiqp.search.forward import plan_contacts
-from vimiqp.verify import verify_plan
 
 RIM = np.array([-0.1101, 0.0])  # the hole's left rim corner
 
@@ -46,16 +46,24 @@ def _unpeg_legs(stand: tuple[float, float, float] = (-0.19, 0.3, 0.0),
 
 
 @pytest.mark.slow
-def test_paper_unpeg_strategy_is_feasible_and_verifies() -> None:
+def test_paper_unpeg_strategy_lands_only_with_exact_support() -> None:
+    """The paper's strategy, scripted: lift, stand on the left floor with a corner on the
+    rim, three turns about the rim, slide. Up to the second turn it has contacts; the
+    last turn, which lays the bar across the hole, is proven infeasible since issue #13:
+    in its last knots the far end hovers millimetres above the floor, and the 2 mm
+    tolerance used to let the floor carry it there. With a force only where bodies touch,
+    the fingers and the rim alone cannot hold it (mu = 0.1). The search finds other
+    motions (every seed of unpeg.yaml solves, docs/performance.md)."""
     scenario = load_scenario(SCENARIOS / "unpeg.yaml")
     options = scenario.planner.with_overrides(time_limit=120.0)
     plan = plan_contacts(scenario, _unpeg_legs(), options, final_cost=False)
-    assert plan.status == "solved", plan.message
-    assert np.allclose(plan.steps[-1].pose, scenario.goal.as_tuple())
-    assert verify_plan(plan, scenario).passed
-    # It pivots on the rim: some step has an environment force at the rim corner.
-    at_rim = [f for s in plan.steps for f in s.environment_forces
-              if np.hypot(*(np.asarray(f.point) - RIM)) < 5e-3]
+    assert plan.status == "infeasible"
+    assert plan.message.startswith("leg 4 (steps 52..) has no contacts")
+    # The legs before it were solved: it pivots on the rim in the second turn already.
+    early = plan_contacts(scenario, _unpeg_legs()[:4], options, final_cost=False)
+    assert early.status == "solved"
+    at_rim = [f for s in early.steps for f in s.environment_forces
+              if np.hypot(*(np.asarray(f.point) - RIM)) < 1e-4]
     assert at_rim
 
 
@@ -64,12 +72,13 @@ def test_bar_cannot_be_laid_flat_onto_a_finger() -> None:
     """The same turns about the bar's own corner on the right floor end with the bar flat
     on the floor: the finger that holds it back from below would be crushed, and with
     mu = 0.1 nothing else can (a push on the far end slides the corner). Infeasible at
-    the last turn, which is why the paper's strategy lays it across the hole."""
+    the second turn already (since issue #13: exact contacts; before, the last), which is
+    why the paper's strategy lays it across the hole."""
     scenario = load_scenario(SCENARIOS / "unpeg.yaml")
     legs = _unpeg_legs(stand=(0.22, 0.3, 0.0), pivot=np.array([0.30, 0.0]))
     plan = plan_contacts(scenario, legs[:5], scenario.planner, final_cost=False)
     assert plan.status == "infeasible"
-    assert plan.message.startswith("leg 4 ")
+    assert plan.message.startswith("leg 3 ")
 
 
 def test_supports_prefer_a_pose_where_the_bar_can_stand() -> None:
@@ -99,16 +108,21 @@ def _write_motion(path: Path, legs: list[np.ndarray]) -> Path:
 
 @pytest.mark.slow
 def test_cli_contacts_writes_a_verified_plan(tmp_path: Path) -> None:
+    """The square pushed 0.2 m along the floor: a motion the user gives as one leg."""
     from click.testing import CliRunner
 
     from vimiqp.cli.main import cli
 
-    motion = _write_motion(tmp_path / "unpeg.csv", _unpeg_legs())
-    result = CliRunner().invoke(cli, ["contacts", str(SCENARIOS / "unpeg.yaml"), str(motion),
+    scene = tmp_path / "slide.yaml"
+    scene.write_text(square_in_box("slide", goal="[0.2, 0.1, 0]"), encoding="utf-8")
+    scenario = load_scenario(scene)
+    legs = [knots([scenario.start.as_tuple(), scenario.goal.as_tuple()], scenario.planner)]
+    motion = _write_motion(tmp_path / "slide.csv", legs)
+    result = CliRunner().invoke(cli, ["contacts", str(scene), str(motion),
                                       "--out", str(tmp_path), "--no-cost", "--no-render", "-q"])
     assert result.exit_code == 0, result.output
-    assert "unpeg: solved" in result.output and "verify: pass" in result.output
-    assert (tmp_path / "unpeg" / "plan.json").exists()
+    assert "slide: solved" in result.output and "verify: pass" in result.output
+    assert (tmp_path / "slide" / "plan.json").exists()
 
 
 def test_cli_contacts_rejects_a_motion_that_misses_the_goal(tmp_path: Path) -> None:

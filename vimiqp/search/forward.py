@@ -22,6 +22,7 @@ import numpy as np
 from vimiqp.constants import GRAVITY
 from vimiqp.contact import CtoResult, build_problem, solve_cto
 from vimiqp.geometry.collision import free_space
+from vimiqp.geometry.surfaces import settle_poses, world_surfaces
 from vimiqp.motion.proposals import Edge, EdgeTries
 from vimiqp.options import PlannerOptions
 from vimiqp.planfile import FinalCto, Plan, PlanStats, RoadmapStats, SearchStats
@@ -137,7 +138,9 @@ def plan_contacts(scenario: Scenario, legs: list[np.ndarray],
     how the object should move. ``legs`` are consecutive pieces of the trajectory (K x 3
     poses each, world frame, metres and radians, the start pose excluded), each checked
     as the search checks one sampled motion (incremental windows and chunks); the last
-    one gets the final cost unless ``final_cost`` is False. The plan is solved, or at the
+    one gets the final cost unless ``final_cost`` is False. Knots within ``contact_snap``
+    of a surface are settled onto it, as the search settles a sampled motion
+    (``vimiqp.geometry.surfaces``); the last pose is kept. The plan is solved, or at the
     first leg that fails infeasible (its last contact call was proven infeasible, given the
     contacts already fixed before it) or exhausted (a work limit or an inexact solution:
     no proof), or timeout."""
@@ -149,9 +152,13 @@ def plan_contacts(scenario: Scenario, legs: list[np.ndarray],
     search.trajectory.extend(np.array([scenario.start.as_tuple()]))
     status, message = "solved", ""
     try:
+        surfaces = world_surfaces(scenario.environment)
         for k, leg in enumerate(legs):
             length = len(search.trajectory)
-            search.trajectory.extend(np.asarray(leg, dtype=float).reshape(-1, 3))
+            # settled like a sampled motion (a force only where bodies touch); the goal kept
+            poses = settle_poses(scenario.object, np.asarray(leg, dtype=float).reshape(-1, 3),
+                                 surfaces, options.contact_snap, keep_last=k == len(legs) - 1)
+            search.trajectory.extend(poses)
             if not _check_contacts(search, length, goal=final_cost and k == len(legs) - 1):
                 status, message = _leg_verdict(search, k, length)
                 break
