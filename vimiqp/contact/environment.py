@@ -18,7 +18,8 @@ from shapely.geometry import Polygon
 
 from vimiqp.constants import GRAVITY
 from vimiqp.contact.kinematics import backward_velocity, body_points_world
-from vimiqp.geometry.polygons import rotation, signed_area
+from vimiqp.geometry.polygons import rotation
+from vimiqp.geometry.surfaces import segment_distance, world_surfaces
 from vimiqp.scenario import Scenario
 
 
@@ -48,49 +49,15 @@ class GroundContact:
     fixed_force: tuple[float, float] | None
 
 
-def _loops(scenario: Scenario) -> list[tuple[np.ndarray, float]]:
-    """Every polygon of the world, counter-clockwise, with +1 where free space is inside
-    (the boundary) and -1 where it is outside (obstacles)."""
-    loops = [(scenario.environment.boundary, 1.0)]
-    loops += [(obs, -1.0) for obs in scenario.environment.obstacles]
-    out = []
-    for loop, side in loops:
-        pts = np.asarray(loop, dtype=float)
-        out.append((pts[::-1] if signed_area(loop) < 0 else pts, side))
-    return out
-
-
 def environment_edges(scenario: Scenario) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """(a, b, normal into free space) of every edge of the boundary and the obstacles."""
-    edges = []
-    for pts, side in _loops(scenario):
-        for i in range(len(pts)):
-            a, b = pts[i], pts[(i + 1) % len(pts)]
-            d = (b - a) / np.linalg.norm(b - a)
-            edges.append((a, b, side * np.array([-d[1], d[0]])))
-    return edges
+    surfaces = world_surfaces(scenario.environment)
+    return list(zip(surfaces.edge_a, surfaces.edge_b, surfaces.edge_normal, strict=True))
 
 
 def protruding_corners(scenario: Scenario) -> list[np.ndarray]:
     """Environment corners that poke into the free space (reflex corners of the free space)."""
-    corners = []
-    for pts, side in _loops(scenario):
-        n = len(pts)
-        for i in range(n):
-            prev, cur, nxt = pts[i - 1], pts[i], pts[(i + 1) % n]
-            a, b = cur - prev, nxt - cur
-            turn = a[0] * b[1] - a[1] * b[0]
-            # A right turn of the CCW free-space boundary is a corner of solid material.
-            if side * turn < -1e-12:
-                corners.append(cur)
-    return corners
-
-
-def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
-    """Distance from p to segment ab and the parameter of the closest point."""
-    ab = b - a
-    s = float(np.clip(np.dot(p - a, ab) / np.dot(ab, ab), 0.0, 1.0))
-    return float(np.linalg.norm(p - (a + s * ab))), s
+    return list(world_surfaces(scenario.environment).corners)
 
 
 def _cone_rays(normal: np.ndarray, slip: np.ndarray, mu: float, slip_speed: float):
@@ -111,12 +78,13 @@ def detect_contacts(scenario: Scenario, poses: np.ndarray, dt: float, tolerance:
     world = body_points_world(body, poses)
     vel = np.stack([backward_velocity(world[:, v], dt) for v in range(len(body))], axis=1)
     contacts: list[EnvContact] = []
-    edges = environment_edges(scenario)
-    corners = protruding_corners(scenario)
+    surfaces = world_surfaces(scenario.environment)
+    edges = list(zip(surfaces.edge_a, surfaces.edge_b, surfaces.edge_normal, strict=True))
+    corners = list(surfaces.corners)
     for t in range(len(poses)):
         for v in range(len(body)):
             for a, b, normal in edges:
-                dist, _ = _segment_distance(world[t, v], a, b)
+                dist, _ = segment_distance(world[t, v], a, b)
                 # A wall pushes along its normal only if the object lies on its side (a
                 # vertex touching a wall's end corner from beyond does not qualify).
                 if dist <= tolerance and np.min((world[t] - world[t, v]) @ normal) >= -tolerance:
@@ -135,7 +103,7 @@ def _corner_contacts(t: int, verts: np.ndarray, poses: np.ndarray, corners: list
             continue  # a vertex-on-edge contact already covers this point
         for k in range(n):
             a, b = verts[k], verts[(k + 1) % n]
-            dist, _ = _segment_distance(corner, a, b)
+            dist, _ = segment_distance(corner, a, b)
             if dist > tolerance:
                 continue
             d = (b - a) / np.linalg.norm(b - a)

@@ -87,7 +87,8 @@ class _Pair:
     other: int
 
 
-def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
+def segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
+    """Distance (m) from p to segment ab and the parameter (0..1) of the closest point."""
     ab = b - a
     s = float(np.clip(np.dot(p - a, ab) / np.dot(ab, ab), 0.0, 1.0))
     return float(np.linalg.norm(p - (a + s * ab))), s
@@ -103,13 +104,13 @@ def near_pairs(body: np.ndarray, pose: np.ndarray, surfaces: Surfaces, within: f
     for v, point in enumerate(world):
         for e in range(len(surfaces.edge_a)):
             a, b, n = surfaces.edge_a[e], surfaces.edge_b[e], surfaces.edge_normal[e]
-            dist, _ = _segment_distance(point, a, b)
+            dist, _ = segment_distance(point, a, b)
             if dist <= within and np.min((world - point) @ n) >= -within:
                 pairs.append(_Pair("v", v, e))
     for k in range(len(body)):
         a, b = world[k], world[(k + 1) % len(body)]
         for j, corner in enumerate(surfaces.corners):
-            dist, s = _segment_distance(corner, a, b)
+            dist, s = segment_distance(corner, a, b)
             if dist <= within and 0.0 < s < 1.0:
                 pairs.append(_Pair("c", k, j))
     return pairs

@@ -10,8 +10,10 @@ Units: metres, radians, newtons, seconds; world frame.
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from matplotlib.animation import PillowWriter
@@ -136,6 +138,19 @@ def draw_animation(plan: Plan, path: Path, fps: int = 15, max_frames: int = 150)
     frames, so they play faster than real time (the corner shows the plan time).
     """
     path = Path(path)
+    times = write_frames(plan, path, fps, max_frames)
+    log.info("animation: %s (%d frames, %d bytes)", path, len(times), path.stat().st_size)
+    return path
+
+
+Overlay = Callable[[Any, float, float], tuple[list[Any], str]]
+
+
+def write_frames(plan: Plan, path: Path, fps: int, max_frames: int,
+                 overlay: Overlay | None = None) -> np.ndarray:
+    """Write the GIF of ``plan`` to ``path`` atomically and return the frame times (s).
+    ``overlay(ax, t, scale)`` may draw more on each frame (its artists, and a line for the
+    corner label): the simulated object of ``simulation.gif``."""
     path.parent.mkdir(parents=True, exist_ok=True)
     times = frame_times(plan, fps, max_frames)
     scale = style.force_scale(plan)
@@ -146,9 +161,12 @@ def draw_animation(plan: Plan, path: Path, fps: int = 15, max_frames: int = 150)
             for k, t in enumerate(times, start=1):
                 state = frame_state(plan, float(t)) if plan.steps else None
                 label = f"frame {k}/{len(times)}  t = {t:5.2f} s"
-                artists = _draw_frame(ax, plan, state, label, scale)
+                extra: list[Any] = []
+                if overlay is not None:
+                    extra, line = overlay(ax, float(t), scale)
+                    label += "\n" + line
+                artists = _draw_frame(ax, plan, state, label, scale) + extra
                 writer.grab_frame()
                 for artist in artists:
                     artist.remove()
-    log.info("animation: %s (%d frames, %d bytes)", path, len(times), path.stat().st_size)
-    return path
+    return times

@@ -12,17 +12,16 @@ from __future__ import annotations
 
 import logging
 from pathlib import Path
+from typing import Any
 
 import numpy as np
-from matplotlib.animation import PillowWriter
 from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.patches import Polygon
 
-from vimiqp.fileio import atomic_path
 from vimiqp.planfile import Plan
 from vimiqp.render import style
-from vimiqp.render.animation import DPI, _draw_frame, _figure, frame_state, frame_times
+from vimiqp.render.animation import write_frames
 from vimiqp.simulate.result import Simulation
 
 log = logging.getLogger(__name__)
@@ -71,20 +70,10 @@ def draw_simulation(plan: Plan, simulation: Simulation, path: Path, fps: int = 1
                     max_frames: int = 150) -> Path:
     """Write the animated GIF to ``path`` atomically; frames as ``plan.gif``'s."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    times = frame_times(plan, fps, max_frames)
-    scale = style.force_scale(plan)
-    fig, ax = _figure(plan)
-    with atomic_path(path) as tmp:
-        writer = PillowWriter(fps=fps)
-        with writer.saving(fig, tmp, dpi=DPI):
-            for k, t in enumerate(times, start=1):
-                state = frame_state(plan, float(t)) if plan.steps else None
-                sim_artists, sim_label = _draw_simulated(ax, plan, simulation, float(t), scale)
-                label = f"frame {k}/{len(times)}  t = {t:5.2f} s\n{sim_label}"
-                artists = _draw_frame(ax, plan, state, label, scale) + sim_artists
-                writer.grab_frame()
-                for artist in artists:
-                    artist.remove()
+
+    def overlay(ax: Any, t: float, scale: float) -> tuple[list[Any], str]:
+        return _draw_simulated(ax, plan, simulation, t, scale)
+
+    times = write_frames(plan, path, fps, max_frames, overlay)
     log.info("simulation animation: %s (%d frames)", path, len(times))
     return path
