@@ -27,3 +27,6 @@ planner:
   slice_range: [-90, 90]
   dt: 0.1
   mccormick_segments: 12
+  # 73 s idle since issue #13's exact contacts (65 contact calls): 120 s ran out on a
+  # loaded 2-core machine. The clock only ends the command; the plan is the same.
+  time_limit: 300
