@@ -8,7 +8,9 @@ at 20 steps: the lift and the pivot of the 0.2 m square of tests/contact/test_co
 the carry of the peg. Each solve is timed and labelled by phase: a constant grasp (facets pinned,
 ``vimiqp.contact.schedules``), the one-piece ("coarse") MILP, the exact polish LPs, and
 the full ``mccormick_segments`` MILP when the polish fails. "solver s" is wall time of the
-solves through pyomo (its model updates included); "HiGHS s" is HiGHS's own run time.
+solves (the session's model updates included); "load s" is the part of it spent compiling
+the model into HiGHS and sending each later edit (``vimiqp.solver.compiled``); "HiGHS s"
+is HiGHS's own run time.
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ from vimiqp.contact import build_problem, solve_cto
 from vimiqp.scenario import Scenario
 from vimiqp.scenario.reader import load_scenario
 from vimiqp.solver import SolveOutcome, SolverSession
+from vimiqp.solver.compiled import CompiledHighs
 
 ROOT = Path(__file__).resolve().parents[1]
 PEG = ROOT / "scenarios" / "peg.yaml"
@@ -62,7 +65,26 @@ def _phase(model) -> str:  # noqa: ANN001 - a pyomo model
 
 
 HIGHS_RUNS: list[float] = []
+LOADS: list[float] = []
 _highs_run = highspy.Highs.run
+_compile = CompiledHighs.__init__
+_sync = CompiledHighs.sync
+
+
+def _timed_compile(self: CompiledHighs, model: object) -> None:
+    start = time.perf_counter()
+    try:
+        _compile(self, model)  # type: ignore[arg-type]
+    finally:
+        LOADS.append(time.perf_counter() - start)
+
+
+def _timed_sync(self: CompiledHighs) -> None:
+    start = time.perf_counter()
+    try:
+        _sync(self)
+    finally:
+        LOADS.append(time.perf_counter() - start)
 
 
 def _timed_run(self: highspy.Highs) -> object:
@@ -93,6 +115,7 @@ def one_call(scenario: Scenario, steps: int, with_cost: bool,
     problem = build_problem(scenario, poses, scenario.planner, with_cost=with_cost)
     TimedSession.log = []
     HIGHS_RUNS.clear()
+    LOADS.clear()
     t0 = time.perf_counter()
     result = solve_cto(problem, TIME_LIMIT)
     wall = time.perf_counter() - t0
@@ -100,7 +123,8 @@ def one_call(scenario: Scenario, steps: int, with_cost: bool,
     for kind, sec in TimedSession.log:
         phases[kind] = phases.get(kind, 0.0) + sec
     return {"status": result.status, "wall": wall, "build": result.build_time,
-            "solver": sum(phases.values()), "highs": sum(HIGHS_RUNS), "phases": phases,
+            "solver": sum(phases.values()), "load": sum(LOADS), "highs": sum(HIGHS_RUNS),
+            "phases": phases,
             "size": result.size, "polished": result.polished, "gap": result.gap,
             "objective": result.objective, "bound": result.lower_bound,
             "torque": result.torque_residual}
@@ -117,21 +141,23 @@ def row(steps: int, calls: list[dict[str, object]]) -> str:
                       for k in phase_names)
     return (f"| {steps} | {size.get('variables')} | {size.get('binaries')} | "  # type: ignore[attr-defined]
             f"{size.get('constraints')} | {statuses} | {med('wall'):.3f} | {med('build'):.3f} | "  # type: ignore[attr-defined]
-            f"{med('solver'):.3f} | {med('highs'):.3f} | {phases} | "
+            f"{med('solver'):.3f} | {med('load'):.3f} | {med('highs'):.3f} | {phases} | "
             f"{sum(bool(c['polished']) for c in calls)}/{len(calls)} |")
 
 
 def main(runs: int, lengths: list[int]) -> None:
     optimise.SolverSession = TimedSession  # type: ignore[misc]
     highspy.Highs.run = _timed_run  # type: ignore[method-assign]
+    CompiledHighs.__init__ = _timed_compile  # type: ignore[method-assign]
+    CompiledHighs.sync = _timed_sync  # type: ignore[method-assign]
     scenario = load_scenario(PEG)
     print(f"machine: {os.cpu_count()} cores, {cpu_model()}; Python "
           f"{platform.python_version()}, HiGHS {highspy.Highs().version()}")
     print(f"peg object, 2 fingers, mccormick_segments={scenario.planner.mccormick_segments}, "
           f"median of {runs}, time limit {TIME_LIMIT:.0f} s (size of the last model solved)")
-    print("| steps | vars | bins | cons | status | wall s | build s | solver s | HiGHS s | "
-          "solver s by phase | polished |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| steps | vars | bins | cons | status | wall s | build s | solver s | load s | "
+          "HiGHS s | solver s by phase | polished |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for steps in lengths:
         calls = [one_call(scenario, steps, with_cost=False) for _ in range(runs)]
         print(row(steps, calls), flush=True)

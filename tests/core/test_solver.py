@@ -10,8 +10,9 @@ import pytest
 
 from tests.scenes import square_scenario as _scenario
 from vimiqp.contact import build_model, build_problem
+from vimiqp.contact.handles import ModelHandles
 from vimiqp.options import PlannerOptions
-from vimiqp.solver import SolverSession
+from vimiqp.solver import PYOMO_HIGHS, SolverSession
 
 
 def _carry(steps: int) -> np.ndarray:
@@ -64,3 +65,81 @@ def test_warm_start_gives_a_short_solve_its_incumbent() -> None:
         v.set_value(best[id(v)], skip_validation=True)
     started = session.solve(time_limit=0.3, warm_start=True)
     assert started.has_solution
+
+
+def _square_handles(steps: int) -> ModelHandles:
+    problem = build_problem(_scenario(), _carry(steps), PlannerOptions(mccormick_segments=1))
+    return build_model(problem)
+
+
+def _answers(model: pyo.ConcreteModel, solver: str) -> tuple[str, float | None]:
+    outcome = SolverSession(model, solver).solve(time_limit=60.0, rel_gap=1e-9)
+    return outcome.status, outcome.objective
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("pinned", [(0, 2), (1, 1)])
+def test_compiled_highs_and_pyomos_highs_agree(pinned: tuple[int, int]) -> None:
+    """The same facet-pinned MILP through the compiled session and through pyomo's HiGHS
+    interface: the same status, and the same optimal objective."""
+    model = _square_handles(6).model
+    _pin_facets(model, pinned)
+    compiled = _answers(model, "highs")
+    through_pyomo = _answers(model, PYOMO_HIGHS)
+    assert compiled[0] == through_pyomo[0]
+    assert compiled[0] == ("optimal" if pinned == (0, 2) else "infeasible")
+    if compiled[1] is not None:
+        assert through_pyomo[1] == pytest.approx(compiled[1], rel=1e-6, abs=1e-9)
+
+
+def _fresh(model: pyo.ConcreteModel) -> tuple[str, float | None]:
+    """The answer of a session that compiles the model as it now stands."""
+    return _answers(model, "highs")
+
+
+def test_every_edit_reaches_highs_as_a_fresh_compile_would() -> None:
+    """One session through a sequence of edits (pinned bounds, a quadratic objective and
+    back, a constraint block off and on, added and deleted cuts and variables) answers
+    each time as a session compiled from scratch at that point does."""
+    handles = _square_handles(4)
+    model = handles.model
+    session = SolverSession(model)
+
+    def same() -> None:
+        outcome = session.solve(time_limit=60.0, rel_gap=1e-9)
+        fresh = _fresh(model)
+        assert outcome.status == fresh[0]
+        if fresh[1] is not None:
+            assert outcome.objective == pytest.approx(fresh[1], rel=1e-6, abs=1e-9)
+
+    _pin_facets(model, (0, 2))
+    same()
+    for v in model.component_data_objects(pyo.Var):
+        if v.is_binary():
+            v.domain = pyo.Reals  # a QP needs continuous columns
+    first = next(iter(model.px.values()))
+    model.quadratic = pyo.Objective(expr=(first - 0.3) ** 2)
+    next(o for o in model.component_objects(pyo.Objective) if o is not model.quadratic
+         ).deactivate()
+    same()
+    handles.envelope.deactivate()
+    same()
+    handles.envelope.activate()
+    model.fence = pyo.Constraint(expr=first <= pyo.value(first) - 0.01)
+    same()
+    model.fence.deactivate()  # the optimum moves back
+    same()
+    model.fence.activate()
+    same()
+    model.fence.deactivate()
+    model.extra = pyo.Var(bounds=(0.0, 1.0))
+    model.cut = pyo.Constraint(expr=first >= 0.31 + model.extra)
+    same()
+    model.extra.setlb(0.2)  # the cut then pushes the first finger coordinate to 0.51
+    same()
+    model.del_component(model.cut)
+    model.del_component(model.extra)
+    same()
+    model.del_component(model.quadratic)
+    next(iter(model.component_objects(pyo.Objective))).activate()
+    same()

@@ -34,7 +34,9 @@ from vimiqp.simulate.options import SimulationOptions
 @click.option("--seed", type=SEED, default=None, help="Random seed (default: planner.seed).")
 @click.option("--time-limit", type=SECONDS, default=None,
               help="Seconds for the whole plan (default: planner.time_limit).")
-@click.option("--solver", default=None, help="MILP solver (default: highs).")
+@click.option("--solver", default=None,
+              help="MILP solver: highs (default), highs-pyomo (HiGHS through pyomo), or any "
+                   "other Pyomo solver name (gurobi, cplex, scip, cbc).")
 @click.option("--full", is_flag=True,
               help="Re-solve the whole trajectory at every edge (the paper's scheme).")
 @click.option("--max-samples", type=click.IntRange(min=1), default=None,
