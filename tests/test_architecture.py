@@ -20,9 +20,11 @@ def test_vimiqp_keeps_every_import_rule() -> None:
 def test_every_stage_is_a_package() -> None:
     """The layout shows the pipeline: only the shared modules sit at the top."""
     top = sorted(p.stem for p in (ROOT / "vimiqp").glob("*.py") if p.stem != "__init__")
-    assert top == ["constants", "errors", "fileio", "finger_limits", "options", "solver"]
-    # The plan file is shared by every stage too; it grew into a package (model, stats, io).
+    assert top == ["constants", "errors", "fileio", "finger_limits", "options"]
+    # The plan file and the solver adapter are shared by every stage too; each grew into a
+    # package (model, stats, io; session, compiled).
     assert (ROOT / "vimiqp" / "planfile" / "__init__.py").is_file()
+    assert (ROOT / "vimiqp" / "solver" / "__init__.py").is_file()
 
 
 def _package(tmp_path: Path, files: dict[str, str]) -> Path:

@@ -76,7 +76,9 @@ def add_finger_contact(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N8
     for c in m.C:
         for t in m.S:
             for f in m.F:
-                a, b = P.facet_a[t, f], P.facet_b[t, f]
+                # Python floats: numpy scalars times Pyomo variables go through numpy's
+                # slow ufunc dispatch (most of the model's build time, measured).
+                a, b = P.facet_a[t, f].tolist(), P.facet_b[t, f].tolist()
                 for var, k, lo, hi in ((m.px, 0, xmin, xmax), (m.py, 1, ymin, ymax)):
                     big = max(hi - min(a[k], b[k]), max(a[k], b[k]) - lo)
                     gap = var[c, t] - a[k] - m.s[c, t] * (b[k] - a[k])
@@ -132,7 +134,7 @@ def add_envelope(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
     binary per piece of s, chosen only while in contact and kept across a sticking episode."""
     K = P.options.mccormick_segments  # noqa: N806
     lo, hi = P.options.facet_margin, 1.0 - P.options.facet_margin
-    edges = np.linspace(lo, hi, K + 1)
+    edges = np.linspace(lo, hi, K + 1).tolist()  # Python floats (see add_finger_contact)
     g_max = float(np.max(P.facet_length)) * P.max_normal_force
     m.K = pyo.Set(initialize=range(K))
     m.y = pyo.Var(m.C, m.S, m.K, domain=pyo.Binary)
@@ -162,7 +164,7 @@ def _mccormick_piece(m, c, t, k, lo: float, hi: float, g_max: float) -> None:
     m.env.add(w <= lo * g + g_max * s - lo * g_max * y)
 
 
-def _tie_pieces(m: pyo.ConcreteModel, P: CtoProblem, edges: np.ndarray) -> None:  # noqa: N803
+def _tie_pieces(m: pyo.ConcreteModel, P: CtoProblem, edges: list[float]) -> None:  # noqa: N803
     """While sticking, s does not move, so neither does its piece (removes symmetry)."""
     steps = list(m.S)
     for c in m.C:
@@ -176,12 +178,11 @@ def _tie_pieces(m: pyo.ConcreteModel, P: CtoProblem, edges: np.ndarray) -> None:
 
 def add_dynamics(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
     """CT1-CT2: quasi-dynamic force and torque balance about the centre of mass."""
+    normal, tangent = P.facet_normal.tolist(), P.facet_tangent.tolist()  # Python floats
     m.lx = pyo.Expression(m.C, m.S, rule=lambda m, c, t: sum(
-        m.fn[c, f, t] * P.facet_normal[t, f, 0] + m.ft[c, f, t] * P.facet_tangent[t, f, 0]
-        for f in m.F))
+        m.fn[c, f, t] * normal[t][f][0] + m.ft[c, f, t] * tangent[t][f][0] for f in m.F))
     m.ly = pyo.Expression(m.C, m.S, rule=lambda m, c, t: sum(
-        m.fn[c, f, t] * P.facet_normal[t, f, 1] + m.ft[c, f, t] * P.facet_tangent[t, f, 1]
-        for f in m.F))
+        m.fn[c, f, t] * normal[t][f][1] + m.ft[c, f, t] * tangent[t][f][1] for f in m.F))
     env_by_step: dict[int, list[int]] = {t: [] for t in m.S}
     for e, contact in enumerate(P.env_contacts):
         if contact.step in env_by_step:
@@ -228,10 +229,10 @@ def _torque(m, P: CtoProblem, t: int, envs, grounds):  # noqa: N803
             total += _cross(arm, n) * m.fn[c, f, t] + _cross(arm, tan) * m.ft[c, f, t]
         total += sum(m.wk[c, t, k] for k in m.K)
     for e in envs:
-        arm = np.asarray(P.env_contacts[e].point) - com
+        arm = (np.asarray(P.env_contacts[e].point) - com).tolist()
         total += arm[0] * _env_force(m, P, e, 1) - arm[1] * _env_force(m, P, e, 0)
     for g in grounds:
-        arm = np.asarray(P.ground[g].point) - com
+        arm = (np.asarray(P.ground[g].point) - com).tolist()
         total += arm[0] * _ground_force(m, P, g, 1) - arm[1] * _ground_force(m, P, g, 0)
     return total == P.inertia * float(P.angular_acceleration[t])
 

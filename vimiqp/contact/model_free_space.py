@@ -134,12 +134,16 @@ def contains(hp: HalfPlanes, point: np.ndarray, tol: float = 1e-6) -> bool:
 def inside(cons, m, P, c, t, hp: HalfPlanes, switch) -> None:
     """A p <= b, relaxed by the smallest big-M that frees it anywhere in the bounds."""
     corners = box_corners(P)
-    for row, rhs in zip(hp.A, hp.b, strict=True):
-        lhs = row[0] * m.px[c, t] + row[1] * m.py[c, t]
+    bigs = corners @ hp.A.T - hp.b  # each row's largest excess over the box
+    # Python floats, not numpy scalars: a numpy scalar times a Pyomo variable goes through
+    # numpy's ufunc dispatch, which took most of this function's time.
+    for (a, b), rhs, excess in zip(hp.A.tolist(), hp.b.tolist(), bigs.max(axis=0).tolist(),
+                                   strict=True):
+        lhs = a * m.px[c, t] + b * m.py[c, t]
         if switch is None:
             cons.add(lhs <= rhs)
             continue
-        big = float(np.max(corners @ row) - rhs)
+        big = excess
         if big > 0:
             cons.add(lhs <= rhs + big * (1 - switch))
 
