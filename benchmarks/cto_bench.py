@@ -1,6 +1,7 @@
 """Contact-trajectory optimisation (Sec. IV-C) build and solve times on the peg object.
 
-Run: ``.venv/bin/python benchmarks/cto_bench.py [RUNS] [STEPS ...]``. The 0.2 x 0.6 peg of
+Run: ``.venv/bin/python benchmarks/cto_bench.py [--no-cost] [RUNS] [STEPS ...]``
+(``--no-cost``: the feasibility calls only). The 0.2 x 0.6 peg of
 scenarios/peg.yaml is carried through the air (never touching floor or ceiling), drifting
 left by 0.3 m and turning by up to 10 degrees, with 2 fingers; feasibility calls, the
 median of RUNS (default 3) per length, time limit 120 s per call; then final-cost calls
@@ -145,7 +146,7 @@ def row(steps: int, calls: list[dict[str, object]]) -> str:
             f"{sum(bool(c['polished']) for c in calls)}/{len(calls)} |")
 
 
-def main(runs: int, lengths: list[int]) -> None:
+def main(runs: int, lengths: list[int], with_cost_calls: bool = True) -> None:
     optimise.SolverSession = TimedSession  # type: ignore[misc]
     highspy.Highs.run = _timed_run  # type: ignore[method-assign]
     CompiledHighs.__init__ = _timed_compile  # type: ignore[method-assign]
@@ -161,6 +162,8 @@ def main(runs: int, lengths: list[int]) -> None:
     for steps in lengths:
         calls = [one_call(scenario, steps, with_cost=False) for _ in range(runs)]
         print(row(steps, calls), flush=True)
+    if not with_cost_calls:
+        return
     print("\nfinal-cost calls, 20 steps:\n| trajectory | status | J | bound | gap | wall s | "
           "torque residual N m |\n|---|---|---|---|---|---|---|")
     cases = {"lift of the square": (square_scenario(), lift(20, dy=0.01)),
@@ -173,5 +176,5 @@ def main(runs: int, lengths: list[int]) -> None:
 
 
 if __name__ == "__main__":
-    args = [int(a) for a in sys.argv[1:]]
-    main(args[0] if args else 3, args[1:] or [10, 20, 40, 80])
+    args = [int(a) for a in sys.argv[1:] if a != "--no-cost"]
+    main(args[0] if args else 3, args[1:] or [10, 20, 40, 80], "--no-cost" not in sys.argv)

@@ -39,6 +39,7 @@ from typing import Any
 import highspy
 import numpy as np
 import pyomo.environ as pyo
+from pyomo.common.gc_manager import PauseGC
 from pyomo.common.tee import capture_output
 from pyomo.repn import generate_standard_repn
 
@@ -81,19 +82,32 @@ class CompiledHighs:
     def __init__(self, model: pyo.ConcreteModel) -> None:
         self.model = model
         self.highs = new_highs()
-        self._load()
+        # The compile makes many small objects that live as long as the model: with the
+        # collector running, they set off a full collection of the whole heap (pyomo's
+        # models) at about every call, 0.45 s each on the 20-step carry (measured).
+        # pyomo's own compilers pause it for the same reason.
+        with PauseGC():
+            self._load()
 
     # --- the whole model, once -------------------------------------------------------
 
     def _load(self) -> None:
         variables = list(self.model.component_data_objects(pyo.Var))
         self._fixed = {id(v) for v in variables if v.fixed}
-        self._vars: list[Any] = [v for v in variables if not v.fixed]
-        self._col = {id(v): j for j, v in enumerate(self._vars)}
+        # Columns in the order the rows first mention them, as pyomo's own interface
+        # orders them (HiGHS's presolve and heuristics depend on the order; in declaration
+        # order its runs on the 20-step carry took twice as long), then the variables no
+        # row mentions.
+        self._vars: list[Any] = []
+        self._col: dict[int, int] = {}
+        constraints = list(self.model.component_data_objects(pyo.Constraint, active=True))
+        rows = [self._compile_row(c, new_columns=True) for c in constraints]
+        for v in variables:
+            if not v.fixed and id(v) not in self._col:
+                self._col[id(v)] = len(self._vars)
+                self._vars.append(v)
         lower, upper, integer = _column_data(self._vars)
         self._lower, self._upper, self._integer = lower, upper, integer
-        constraints = list(self.model.component_data_objects(pyo.Constraint, active=True))
-        rows = [self._compile_row(c) for c in constraints]
         self._cons: list[Any] = constraints
         self._row = {id(c): i for i, c in enumerate(constraints)}
         self._compiled = rows
@@ -122,13 +136,18 @@ class CompiledHighs:
         self._objectives: dict[int, tuple[Any, CompiledObjective]] = {}
         self._has_hessian = False
 
-    def _compile_row(self, constraint: Any) -> CompiledRow:
+    def _compile_row(self, constraint: Any, new_columns: bool = False) -> CompiledRow:
+        """The row of ``constraint``; ``new_columns``: a variable not yet a column becomes
+        the next one (while the model is loaded)."""
         low, body, high = constraint.to_bounded_expression(evaluate_bounds=True)
         repn = generate_standard_repn(body, quadratic=False)
         if repn.nonlinear_expr is not None or repn.quadratic_vars:
             raise SolverError(f"constraint {constraint.name} is not linear")
         terms: dict[int, float] = {}
         for v, a in zip(repn.linear_vars, repn.linear_coefs, strict=True):
+            if new_columns and id(v) not in self._col:
+                self._col[id(v)] = len(self._vars)
+                self._vars.append(v)
             column = self._col[id(v)]
             terms[column] = terms.get(column, 0.0) + float(a)
         constant = float(repn.constant)
