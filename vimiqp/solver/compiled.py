@@ -34,7 +34,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import highspy
 import numpy as np
@@ -48,9 +48,11 @@ from vimiqp.errors import SolverError
 INF = highspy.kHighsInf
 
 
-@dataclass(frozen=True)
-class CompiledRow:
-    """One constraint as HiGHS holds it: lower <= sum(coefficient x[column]) <= upper."""
+class CompiledRow(NamedTuple):
+    """One constraint as HiGHS holds it: lower <= sum(coefficient x[column]) <= upper.
+
+    A tuple of tuples and floats, which the garbage collector stops tracking: a model's
+    thousands of rows then add nothing to its full collections."""
 
     columns: tuple[int, ...]
     coefficients: tuple[float, ...]
