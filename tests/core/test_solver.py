@@ -47,6 +47,23 @@ def test_time_limit_is_per_solve_not_per_session() -> None:
 
 
 @pytest.mark.slow
+def test_a_mip_after_a_long_mip_stops_at_its_own_limit() -> None:
+    """HiGHS times a MIP by its own run, not by the session's clock: a limit that added the
+    clock let each master run as long as all before it (529 s on a 35 s limit)."""
+    options = PlannerOptions(mccormick_segments=1)
+    model = build_model(build_problem(_scenario(), _carry(40), options)).model
+    session = SolverSession(model)
+    first = session.solve(time_limit=1.5, rel_gap=1e-9)
+    assert first.status in ("time_limit", "feasible") and first.seconds >= 1.4
+    corner = next(iter(model.px.values()))
+    corner.setub(corner.ub - 1e-3)  # a changed model, so that HiGHS runs again
+    second = session.solve(time_limit=0.2, rel_gap=1e-9)
+    assert second.status in ("time_limit", "feasible")
+    # 0.26 s against 2.07 s; with the clock added to its limit it ran 1.84 s
+    assert second.seconds < 0.5 * first.seconds
+
+
+@pytest.mark.slow
 def test_warm_start_gives_a_short_solve_its_incumbent() -> None:
     """The outer approximation restores its best solution after other solves and offers
     it to the next master: HiGHS must start from it (cold, it finds none in 0.3 s)."""

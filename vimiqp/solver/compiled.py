@@ -338,6 +338,11 @@ class CompiledHighs:
             v.set_value(float(x), skip_validation=True)
 
     @property
+    def has_integers(self) -> bool:
+        """Whether HiGHS holds integer columns (it then solves a MIP), after ``sync``."""
+        return bool(self._integer.any())
+
+    @property
     def columns(self) -> Sequence[Any]:
         """The model's variables in HiGHS's column order."""
         return self._vars

@@ -107,10 +107,14 @@ class SolverSession:
         compiled = self._compiled
         compiled.sync()
         highs = compiled.highs
-        # HiGHS compares time_limit with its run clock, which adds up over every run of
-        # one Highs object: after a long master, the next LP would stop at once.
+        # HiGHS 1.16 compares an LP's or QP's time_limit with a run clock that adds up over
+        # every run of one Highs object (after a long master the next LP stopped at once),
+        # but a MIP's with the MIP's own time. Adding the clock to a MIP's limit gave each
+        # master all the time of the masters before it: a cost call that began after the
+        # deadline ran 529 s on a 35 s limit.
+        spent = 0.0 if compiled.has_integers else float(highs.getRunTime())
         options = {**HIGHS_OPTIONS, "mip_max_nodes": self.node_limit, "mip_rel_gap": rel_gap,
-                   "time_limit": time_limit + float(highs.getRunTime())}
+                   "time_limit": time_limit + spent}
         for key, value in options.items():
             highs.setOptionValue(key, value)
         if warm_start:  # set just before the run: any model edit would discard it
