@@ -5,7 +5,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
-.PHONY: install upgrade plan test test-fast lint scenarios scenarios-yumi simulate-suite regression-update roadmap-bench cto-bench bench clean
+.PHONY: install upgrade plan test test-fast lint scenarios scenarios-yumi simulate-suite regression-update roadmap-bench cto-bench bench bench-generated scenarios-generated-write clean
 
 install: $(STAMP)
 
@@ -70,6 +70,16 @@ cto-bench: install
 # Writes outputs/bench/results.{json,md} and complexity.png; about 7 minutes on 2 cores.
 bench: install
 	$(BIN)/vimiqp bench
+
+# The generated suite (issue #17): every task of scenarios/generated/, seed 0, 60 s each, one
+# worker; the table by class in outputs/suite-generated/results.{json,md}. JOBS=N for more.
+bench-generated: install
+	$(BIN)/vimiqp bench --suite generated -j $(or $(JOBS),1)
+
+# Re-writes scenarios/generated/ from the generator (seed 0, 5 tasks per class); the test
+# tests/suite/test_generated_files.py fails while the committed files differ from it.
+scenarios-generated-write: install
+	$(BIN)/python -m vimiqp.suite.generate --seed 0 --per-class 5 --out scenarios/generated
 
 clean:
 	rm -rf $(VENV) outputs/*/ .pytest_cache .mypy_cache .ruff_cache

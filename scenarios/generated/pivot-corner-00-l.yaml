@@ -1,0 +1,27 @@
+format: vimiqp.scenario/1
+name: pivot-corner-00-l
+description: >
+  Generated (issue #17), class pivot-corner:
+  L w=0.313 h=0.515 t=0.126 (m). Facts: turn_deg 90, pivot_reach_m 0.602656, ceiling_m 0.839.
+  Written by python -m vimiqp.suite.generate --seed 0; edit the generator,
+  not this file.
+plane: sagittal
+object:
+  vertices: [[0.2057, -0.1047], [0.2057, 0.2083], [0.0797, 0.2083], [0.0797, 0.0213], [-0.3093, 0.0213], [-0.3093, -0.1047]]
+  mass: 0.1
+environment:
+  boundary: [[-1.072, 0], [0.605, 0], [0.605, 0.839], [-1.072, 0.839]]
+  obstacles: []
+start: [0.0758, 0.1047, 0]
+goal: [-0.3382, 0.3093, 90]
+friction:
+  finger: 0.1
+  environment: 0.1
+fingers:
+  count: 2
+planner:
+  slices: 7
+  slice_range: [-90, 90]
+  dt: 0.1
+  mccormick_segments: 12
+  time_limit: 60

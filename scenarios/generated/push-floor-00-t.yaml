@@ -1,0 +1,27 @@
+format: vimiqp.scenario/1
+name: push-floor-00-t
+description: >
+  Generated (issue #17), class push-floor:
+  T bar=0.512 bar_t=0.103 stem_w=0.149 stem_h=0.267 (m). Facts: distance_m -0.488, height_m 0.37, ceiling_m 0.8.
+  Written by python -m vimiqp.suite.generate --seed 0; edit the generator,
+  not this file.
+plane: sagittal
+object:
+  vertices: [[0.256, 0.131], [-0.256, 0.131], [-0.256, 0.028], [-0.0745, 0.028], [-0.0745, -0.239], [0.0745, -0.239], [0.0745, 0.028], [0.256, 0.028]]
+  mass: 0.1
+environment:
+  boundary: [[-0.618, 0], [0.618, 0], [0.618, 0.8], [-0.618, 0.8]]
+  obstacles: []
+start: [0.244, 0.239, 0]
+goal: [-0.244, 0.239, 0]
+friction:
+  finger: 0.1
+  environment: 0.1
+fingers:
+  count: 2
+planner:
+  slices: 7
+  slice_range: [-90, 90]
+  dt: 0.1
+  mccormick_segments: 12
+  time_limit: 60
