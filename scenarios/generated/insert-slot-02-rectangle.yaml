@@ -2,7 +2,7 @@ format: vimiqp.scenario/1
 name: insert-slot-02-rectangle
 description: >
   Generated (issue #17), class insert-slot:
-  rectangle w=0.202 h=0.411 (m). Facts: clearance_m 0.007, slot_m 0.209, sill_m 0.265, inserted_fraction 0.744, turn_deg 90.
+  rectangle w=0.202 h=0.411 (m). Facts: clearance_m 0.007, slot_m 0.209, sill_m 0.265, inserted_fraction 0.815, turn_deg 90.
   Written by python -m vimiqp.suite.generate --seed 0; edit the generator,
   not this file.
 plane: sagittal
@@ -10,10 +10,10 @@ object:
   vertices: [[0.101, 0.2055], [-0.101, 0.2055], [-0.101, -0.2055], [0.101, -0.2055]]
   mass: 0.1
 environment:
-  boundary: [[-0.693, 0], [0, 0], [0, 0.265], [0.432, 0.265], [0.432, 0.474], [0, 0.474], [0, 0.74], [-0.693, 0.74]]
+  boundary: [[-0.693, 0], [0, 0], [0, 0.265], [0.461, 0.265], [0.461, 0.474], [0, 0.474], [0, 0.74], [-0.693, 0.74]]
   obstacles: []
 start: [-0.341, 0.2055, 0]
-goal: [0.100284, 0.366, 90]
+goal: [0.129465, 0.366, 90]
 friction:
   finger: 0.1
   environment: 0.1

@@ -7,13 +7,13 @@ description: >
   not this file.
 plane: sagittal
 object:
-  vertices: [[-0.0843, -0.1203], [0.1687, -0.1203], [-0.0843, 0.2407]]
+  vertices: [[-0.0843333, -0.1203333], [0.1686667, -0.1203333], [-0.0843333, 0.2406667]]
   mass: 0.1
 environment:
   boundary: [[-0.774, 0], [0.162, 0], [0.162, 0.468], [-0.774, 0.468]]
   obstacles: []
-start: [-0.2212, 0.1203, 0]
-goal: [-0.4258, 0.0843, 90]
+start: [-0.221167, 0.120334, 0]
+goal: [-0.425834, 0.084334, 90]
 friction:
   finger: 0.1
   environment: 0.1

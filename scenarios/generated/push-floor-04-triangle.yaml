@@ -7,13 +7,13 @@ description: >
   not this file.
 plane: sagittal
 object:
-  vertices: [[0.1123, -0.095], [0.1123, 0.19], [-0.2247, -0.095]]
+  vertices: [[0.1123333, -0.095], [0.1123333, 0.19], [-0.2246667, -0.095]]
   mass: 0.1
 environment:
   boundary: [[-0.585, 0], [0.585, 0], [0.585, 0.8], [-0.585, 0.8]]
   obstacles: []
-start: [0.2942, 0.095, 0]
-goal: [-0.1818, 0.095, 0]
+start: [0.294167, 0.095, 0]
+goal: [-0.181833, 0.095, 0]
 friction:
   finger: 0.1
   environment: 0.1

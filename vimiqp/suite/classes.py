@@ -19,7 +19,15 @@ import numpy as np
 
 from vimiqp.errors import VimiqpError
 from vimiqp.geometry.polygons import Point
-from vimiqp.suite.shapes import Facet, Shape, extent, make_shape, resting_facets, rotated
+from vimiqp.suite.shapes import (
+    Facet,
+    Shape,
+    extent,
+    make_shape,
+    resting_facets,
+    rotated,
+    turn_between,
+)
 
 __all__ = ["CLASSES", "GeneratedTask", "GeneratorError", "build_task"]
 
@@ -121,7 +129,7 @@ def _adjacent_pairs(shape: Shape) -> list[tuple[Facet, Facet, Point]]:
     pairs = []
     for f in facets:
         for g in facets:
-            turn = (g.theta_deg - f.theta_deg + 180.0) % 360.0 - 180.0
+            turn = turn_between(f.theta_deg, g.theta_deg)
             shared = f.b if f.b == g.a else f.a if f.a == g.b else None
             if f is not g and shared is not None and abs(turn) <= MAX_TURN_DEG:
                 pairs.append((f, g, shared))
@@ -135,9 +143,12 @@ def pivot_corner(rng: np.random.Generator, shape: Shape) -> Parts:
         raise GeneratorError(f"{shape.kind}: no two neighbouring resting facets")
     first, second, corner = pairs[int(rng.integers(len(pairs)))]
     turned = rotated(shape, first.theta_deg)
-    turn = round((second.theta_deg - first.theta_deg + 180.0) % 360.0 - 180.0, 4) + 0.0
     c, s = math.cos(math.radians(first.theta_deg)), math.sin(math.radians(first.theta_deg))
     pivot_body = np.array([c * corner[0] - s * corner[1], s * corner[0] + c * corner[1]])
+    # the second facet in the turned (re-rounded) body frame: the one nearest its old turn
+    wanted = turn_between(first.theta_deg, second.theta_deg)
+    turn = min((f.theta_deg for f in resting_facets(turned)), key=lambda t: abs(t - wanted))
+    pivot_body = np.array(min(turned.vertices, key=lambda v: math.dist(v, pivot_body)))
     start = _rest(turned, 0.0, 0.0, -0.5 * _width(turned, 0.0) + _draw(rng, -0.2, 0.2))
     pivot = np.array(start[:2]) + pivot_body  # the corner in the world, on the floor
     t = math.radians(turn)
@@ -187,8 +198,11 @@ def insert_slot(rng: np.random.Generator, shape: Shape) -> Parts:
     clearance, sill = _draw(rng, 0.005, 0.03), _draw(rng, 0.25, 0.45)
     gap = round(thickness + clearance, 3)
     length = _width(shape, turn)
-    inside = _draw(rng, 0.4, 0.8)
+    inside = _draw(rng, 0.6, 0.85)  # more than half: the centre of mass rests on the sill
     goal = _rest(shape, turn, sill, -(1 - inside) * length)
+    if goal[0] < 0.15 * length:  # the centre of mass (the origin) rests on the sill
+        goal = _rest(shape, turn, sill, 0.15 * length + extent(shape, turn)[0])
+        inside = round(1 - max(0.0, -(goal[0] + extent(shape, turn)[0])) / length, 3)
     end = goal[0] + extent(shape, turn)[2] + _draw(rng, 0.05, 0.2)
     room = 2 * shape.radius + 0.1
     start = _rest(shape, 0.0, 0.0, -_width(shape, 0.0) - _draw(rng, 0.1, 0.3))
@@ -230,8 +244,7 @@ def _pass_facets(shape: Shape) -> tuple[float, float]:
     best: tuple[float, float, float] | None = None
     for f in facets:
         for g in facets:
-            turn = (g.theta_deg - f.theta_deg + 180.0) % 360.0 - 180.0
-            if abs(turn) <= MAX_TURN_DEG:
+            if abs(turn_between(f.theta_deg, g.theta_deg)) <= MAX_TURN_DEG:
                 gain = _height(shape, f.theta_deg) - _height(shape, g.theta_deg)
                 if best is None or gain > best[0] + 1e-9:
                     best = (gain, f.theta_deg, g.theta_deg)
@@ -242,7 +255,8 @@ def _pass_facets(shape: Shape) -> tuple[float, float]:
 def _gap_world(rng: np.random.Generator, shape: Shape, traversal: bool) -> Parts:
     stand, flat = _pass_facets(shape)
     shape = rotated(shape, stand)
-    turn = round((flat - stand + 180.0) % 360.0 - 180.0, 4) + 0.0
+    wanted = turn_between(stand, flat)
+    turn = min((f.theta_deg for f in resting_facets(shape)), key=lambda t: abs(t - wanted))
     thickness = _height(shape, turn)
     clearance, low = _draw(rng, 0.01, 0.04), _draw(rng, 0.2, 0.35)
     high = round(low + thickness + clearance, 3)

@@ -33,7 +33,8 @@ class; this is a construction argument, not a proof that the planner finds it:
   lift of the peg task (Fig. 7c).
 - ``insert-slot`` (sagittal; the same kinds as lift-step): the peg-in-wall task (Fig. 7c)
   with a slot 0.25-0.45 m up the right wall, 5-30 mm taller than the object in its inserted
-  orientation (the paper's is 1 mm), and the object 40-80 % inside. The room in front of
+  orientation (the paper's is 1 mm), and the object 60-85 % inside, more if its centre of mass would not then lie 15 % of
+  its length inside (so that it rests on the sill; the peg is 75 % inside). The room in front of
   the wall holds the object's circumscribed disc, so it can turn there, rise to the sill and
   slide straight in; the lift is the peg's.
 - ``pull-hole`` (sagittal; rectangles, squares, hexagons, L and hourglass shapes): the

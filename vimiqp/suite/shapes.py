@@ -1,7 +1,7 @@
 """Object outlines of the generated suite and the poses in which they rest on a floor.
 
 Outlines are in the body frame (metres), counter-clockwise, with the body origin at the
-area centroid (to the 0.1 mm rounding of the vertices), so the centre of mass is the
+area centroid (to the 1e-7 m rounding of the vertices), so the centre of mass is the
 origin. Angles are degrees (the scenario file's unit) unless a name says radians.
 
 A *resting facet* is an edge of the outline's convex hull whose outward normal can be
@@ -22,10 +22,13 @@ import shapely
 from vimiqp.geometry.polygons import Point, centroid, counter_clockwise
 
 __all__ = ["SHAPE_KINDS", "STABLE_MARGIN", "Facet", "Shape", "make_shape", "rotated",
-           "extent", "resting_facets"]
+           "extent", "resting_facets", "turn_between", "world_vertices"]
 
 STABLE_MARGIN = 0.1  # fraction of a facet's length the centre of mass keeps from its ends
-DIGITS = 4  # body vertices are rounded to 0.1 mm
+# Body vertices are rounded to 1e-7 m, orientations to 1e-6 degrees: a facet turned down
+# then lies level to about 2e-7 m, far within the 1e-4 m at which a contact counts.
+DIGITS = 7
+ANGLE_DIGITS = 6
 SHAPE_KINDS = ("rectangle", "square", "triangle", "hexagon", "L", "T", "hourglass")
 
 
@@ -164,9 +167,14 @@ def _normal_angle(a: Point, b: Point) -> float:
 
 
 def _wrap(angle_deg: float) -> float:
-    """The angle in (-180, 180], rounded to 1e-4 degrees."""
-    wrapped = (angle_deg + 180.0) % 360.0 - 180.0
-    return round(180.0 if wrapped == -180.0 else wrapped, 4) + 0.0
+    """The angle in (-180, 180], rounded to ``ANGLE_DIGITS``."""
+    wrapped = round((angle_deg + 180.0) % 360.0 - 180.0, ANGLE_DIGITS) + 0.0
+    return 180.0 if wrapped == -180.0 else wrapped
+
+
+def turn_between(first_deg: float, second_deg: float) -> float:
+    """The turn (degrees, in (-180, 180]) from orientation ``first_deg`` to ``second_deg``."""
+    return _wrap(second_deg - first_deg)
 
 
 def resting_facets(shape: Shape) -> list[Facet]:

@@ -3,7 +3,7 @@ README.md that lists them; every file goes through ``vimiqp.fileio``'s atomic wr
 
 The text is made here, not by a YAML library, so that the files are stable byte for byte:
 numbers are written with ``repr`` of floats already rounded by the generator (vertices to
-0.1 mm, world coordinates to 1 mm, poses to 1e-6 m and 1e-4 degrees).
+1e-7 m, world coordinates to 1 mm, poses to 1e-6 m and 1e-6 degrees).
 """
 
 from __future__ import annotations
