@@ -88,10 +88,7 @@ def _bench_suite(suite: str, files: tuple[str, ...], repeat: int, out: str,
     settings = SuiteSettings(files=chosen, suite=suite, out=out, seeds=tuple(range(repeat)),
                              time_limit=time_limit, jobs=jobs)
     _print_machine(machine_info())
-    runs = len(chosen) * repeat
-    stdout.print(f"budget: {runs} plans, {time_limit:g} s limit each, {jobs} workers: at "
-                 f"most about {math.ceil(runs / jobs) * time_limit / 60:.0f} min of planning",
-                 markup=False, highlight=False)
+    _print_worst_case(len(chosen) * repeat, time_limit, jobs)
     result = run_suite(settings, None if quiet else _on_event)
     markdown = suite_markdown(result)
     paths = [write_json_atomic(result.as_dict(), settings.folder / "results.json"),
@@ -108,10 +105,13 @@ def _print_machine(machine: dict[str, Any]) -> None:
 def _print_budget(settings: BenchSettings) -> None:
     """The worst case: every plan runs to its limit (the complexity goals come after)."""
     runs = len(main_jobs(settings)) + (settings.goals if settings.complexity else 0)
-    worst = math.ceil(runs / settings.jobs) * settings.time_limit / 60
-    stdout.print(f"budget: {runs} plans, {settings.time_limit:g} s limit each, "
-                 f"{settings.jobs} workers: at most about {worst:.0f} min of planning",
-                 markup=False, highlight=False)
+    _print_worst_case(runs, settings.time_limit, settings.jobs)
+
+
+def _print_worst_case(runs: int, time_limit: float, jobs: int) -> None:
+    worst = math.ceil(runs / jobs) * time_limit / 60
+    stdout.print(f"budget: {runs} plans, {time_limit:g} s limit each, {jobs} workers: at "
+                 f"most about {worst:.0f} min of planning", markup=False, highlight=False)
 
 
 def _on_event(event: dict[str, Any]) -> None:

@@ -20,8 +20,9 @@ class; this is a construction argument, not a proof that the planner finds it:
   collision-free, and it takes a horizontal push of mu_env m g = 0.1 N, against 10 N per
   finger. The paper's block pivot (Fig. 7a) moves farther and also turns.
 - ``pivot-corner`` (sagittal; kinds with two neighbouring resting facets within 90 degrees:
-  not the T, whose bar side is too short to rest on): tip about the hull corner the two
-  facets share, as the block pivot does (it is this motion for a square). The disc swept by
+  not the T, whose bar side is too short to rest on unless the stem is light, so that its
+  only one-corner tip mostly starts balanced on the stem's end): tip about the hull corner
+  the two facets share, as the block pivot does (it is this motion for a square). The disc swept by
   the object about that corner clears the walls and the ceiling by 0.1-0.3 m, so the pure
   rotation about the corner is collision-free.
 - ``lift-step`` (sagittal; every kind with two parallel faces or a flat top: not the right
@@ -33,10 +34,10 @@ class; this is a construction argument, not a proof that the planner finds it:
   lift of the peg task (Fig. 7c).
 - ``insert-slot`` (sagittal; the same kinds as lift-step): the peg-in-wall task (Fig. 7c)
   with a slot 0.25-0.45 m up the right wall, 5-30 mm taller than the object in its inserted
-  orientation (the paper's is 1 mm), and the object 60-85 % inside, more if its centre of mass would not then lie 15 % of
-  its length inside (so that it rests on the sill; the peg is 75 % inside). The room in front of
-  the wall holds the object's circumscribed disc, so it can turn there, rise to the sill and
-  slide straight in; the lift is the peg's.
+  orientation (the paper's is 1 mm), and the object 60-85 % inside, more if its centre of
+  mass would not then lie 15 % of its length inside (so that it rests on the sill; the peg
+  is 75 % inside). The room in front of the wall holds the object's circumscribed disc, so
+  it can turn there, rise to the sill and slide straight in; the lift is the peg's.
 - ``pull-hole`` (sagittal; rectangles, squares, hexagons, L and hourglass shapes): the
   unpeg task (Fig. 8a) with a hole 20-70 mm wider than the object (the paper's: 60 mm)
   and 15-40 % of the object standing out of it, set down on the floor beside it, mostly
