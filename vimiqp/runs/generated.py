@@ -50,7 +50,8 @@ class SuiteSettings:
 @dataclass(frozen=True)
 class SuiteFailure:
     """A run that is not solved and verified: its status, the plan's message (which level
-    failed, and why) and the contact level's rejections by reason, most frequent first."""
+    failed, and why), the sampled motions' rejections by reason (most frequent first), and
+    how far the search got: contact calls, regions expanded, contact windows kept."""
 
     scenario: str
     seed: int
@@ -58,6 +59,9 @@ class SuiteFailure:
     verified: bool
     message: str
     rejections: tuple[tuple[str, int], ...]
+    cto_calls: int = 0
+    nodes_explored: int = 0
+    windows_kept: int = 0
 
 
 @dataclass(frozen=True)
@@ -120,13 +124,13 @@ def _median(values: Sequence[float]) -> float | None:
 
 
 def _failure(record: RunRecord) -> SuiteFailure:
-    rejections: dict[str, int] = {}
+    search = SearchStats()
     if record.plan is not None and Path(record.plan).is_file():
-        stats = read_plan(record.plan).stats.search or SearchStats()
-        rejections = dict(stats.rejections)
-    ranked = tuple(sorted(rejections.items(), key=lambda kv: (-kv[1], kv[0])))
+        search = read_plan(record.plan).stats.search or search
+    ranked = tuple(sorted(search.rejections.items(), key=lambda kv: (-kv[1], kv[0])))
     return SuiteFailure(record.scenario, record.seed, record.status, record.verified,
-                        record.message, ranked)
+                        record.message, ranked, record.cto_calls, record.nodes_explored,
+                        search.windows_kept)
 
 
 def summarise_class(task_class: str, records: Sequence[RunRecord]) -> ClassSummary:
@@ -184,7 +188,9 @@ def suite_markdown(result: SuiteResult) -> str:
             top = ", ".join(f"{k} {v}" for k, v in f.rejections[:3]) or "none"
             status = f.status if f.status != "solved" else "solved, NOT verified"
             lines.append(f"- {c.task_class}: {f.scenario} (seed {f.seed}): {status}: "
-                         f"{f.message or '(no message)'} Rejections: {top}.")
+                         f"{f.message or '(no message)'} Rejections: {top}; "
+                         f"{f.cto_calls} contact calls, {f.nodes_explored} regions expanded, "
+                         f"{f.windows_kept} contact windows kept.")
     if not any(c.failures for c in result.classes):
         lines.append("None.")
     return "\n".join(lines) + "\n"
