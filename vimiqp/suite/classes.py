@@ -248,7 +248,8 @@ def _pass_facets(shape: Shape) -> tuple[float, float]:
                 gain = _height(shape, f.theta_deg) - _height(shape, g.theta_deg)
                 if best is None or gain > best[0] + 1e-9:
                     best = (gain, f.theta_deg, g.theta_deg)
-    assert best is not None
+    if best is None:
+        raise GeneratorError(f"{shape.kind}: no resting facet")
     return best[1], best[2]
 
 

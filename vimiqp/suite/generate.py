@@ -25,13 +25,14 @@ class; this is a construction argument, not a proof that the planner finds it:
   the two facets share, as the block pivot does (it is this motion for a square). The disc swept by
   the object about that corner clears the walls and the ceiling by 0.1-0.3 m, so the pure
   rotation about the corner is collision-free.
-- ``lift-step`` (sagittal; every kind with two parallel faces or a flat top: not the right
-  triangle, which point fingers with mu 0.1 cannot squeeze): from the floor onto a step
-  0.1-0.3 m high, half of them turned onto another resting facet. There is room for the
-  object's circumscribed disc (plus 0.05 m all round) above the step and over the floor,
-  so lifting clear of the step edge, turning in the air and setting down is collision-free;
-  a squeeze of two faces at most 10 N holds 2 x 0.1 x 10 = 2 N against 0.98 N of weight, the
-  lift of the peg task (Fig. 7c).
+- ``lift-step`` (sagittal; kinds with two parallel faces to squeeze, or, for the
+  hourglass, inner faces that a squeeze pushes up: not the right triangle, which two
+  point fingers with mu 0.1 cannot squeeze): from the floor onto a step 0.1-0.3 m high,
+  about half of them turned onto another resting facet. Above the step there is room for
+  the object's circumscribed disc (plus 0.05 m all round), so lifting the object as it
+  stands above the step's height, carrying it over the edge, turning it above the step
+  and setting it down is collision-free; a squeeze of two faces at most 10 N holds
+  2 x 0.1 x 10 = 2 N against 0.98 N of weight, the lift of the peg task (Fig. 7c).
 - ``insert-slot`` (sagittal; the same kinds as lift-step): the peg-in-wall task (Fig. 7c)
   with a slot 0.25-0.45 m up the right wall, 5-30 mm taller than the object in its inserted
   orientation (the paper's is 1 mm), and the object 60-85 % inside, more if its centre of
@@ -72,6 +73,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from vimiqp.suite.classes import CLASSES, GeneratedTask, build_task, shape_cycle
+from vimiqp.suite.writer import write_suite
 
 __all__ = ["CLASSES", "DEFAULT_PER_CLASS", "DEFAULT_SEED", "GeneratedTask", "generate_suite",
            "main"]
@@ -101,8 +103,6 @@ def generate_suite(seed: int, per_class: int) -> list[GeneratedTask]:
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m vimiqp.suite.generate --seed 0 --per-class 5 --out scenarios/generated``:
     write the suite's scenario files and README.md (logs what it wrote)."""
-    from vimiqp.suite.writer import write_suite
-
     parser = argparse.ArgumentParser(description="Write the generated benchmark suite.")
     parser.add_argument("--seed", type=int, default=DEFAULT_SEED)
     parser.add_argument("--per-class", type=int, default=DEFAULT_PER_CLASS)
