@@ -69,17 +69,21 @@ class Holding:
 
 
 def finger_wrenches(scenario: Scenario, pose: np.ndarray,
-                    workspace: tuple[tuple[float, float], ...] | None = None) -> list[Wrench]:
+                    workspace: tuple[tuple[float, float], ...] | None = None,
+                    margin: float = 0.0) -> list[Wrench]:
     """Each facet's finger cone, once at each end of the facet (world frame); with a
-    ``workspace`` polygon (issue #15), at the ends of each piece of the facet inside it."""
+    ``workspace`` polygon (issue #15), at the ends of each piece of the facet inside it.
+    ``margin`` (a fraction of each facet, the contact model's ``facet_margin``) trims both
+    ends of every facet first: the contact model keeps its fingers that far inside."""
     mu = scenario.friction.finger
     world = body_points_world(np.asarray(scenario.object.vertices, dtype=float),
                               pose[None, :])[0]
     reach = None if workspace is None else Polygon(workspace)
     out = []
     for k in range(len(world)):
-        a, b = world[k], world[(k + 1) % len(world)]
-        rays = _cone(_inward(a, b), mu)
+        start, end = world[k], world[(k + 1) % len(world)]
+        rays = _cone(_inward(start, end), mu)
+        a, b = start + margin * (end - start), end - margin * (end - start)
         for end_a, end_b in _reachable_pieces(a, b, reach):
             out += [Wrench(end_a, rays), Wrench(end_b, rays)]
     return out
