@@ -31,13 +31,16 @@ WHOLE_RANGES: dict[str, tuple[int, int]] = {
     "coarse_segments": (1, MAX_MCCORMICK_SEGMENTS), "polish_rounds": (0, 100),
     "grasp_candidates": (0, 1000), "grasp_min_steps": (1, 10**6), "oa_iterations": (1, 1000),
     "window": (0, 1000), "wide_window": (0, 1000), "dwell_steps": (0, 1000),
-    "chunk_steps": (1, 1000), "mip_node_limit": (1, 10**9), "sweep_rounds": (0, 100)}
+    "chunk_steps": (1, 1000), "mip_node_limit": (1, 10**9), "sweep_rounds": (0, 100),
+    "screen_retimes": (0, 5)}
 POSITIVE = ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rotation",
-            "contact_tolerance", "slip_speed", "torque_tolerance")
+            "contact_tolerance", "slip_speed", "torque_tolerance", "time_scale")
 NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", "p_edge",
                 "facet_margin", "finger_reach", "weight_force", "weight_acceleration",
                 "weight_margin")
-FLAGS = ("pivot_samples", "every_proposal", "exact_polish", "incremental", "finger_sweeps")
+FLAGS = ("pivot_samples", "every_proposal", "exact_polish", "incremental", "finger_sweeps",
+         "screen_knots")
+MAX_TIME_SCALE = 64.0  # a motion's knots per leg at most this many times the paced number
 
 @dataclass(frozen=True)
 class PlannerOptions:
@@ -66,6 +69,10 @@ class PlannerOptions:
     every_proposal: bool = False  # --explore: every proposal kind at every edge (proposals.py)
     p_inside: float = 0.5  # p1 of Sec. IV-B: sample inside the region
     p_edge: float = 0.375  # p2: sample on an edge; the rest on a vertex
+    time_scale: float = 1.0  # knots of every leg x this: a slower motion (issue #17)
+    # --- the quasi-static screen of a motion's knots before its contact call (issue #17) ---
+    screen_knots: bool = True  # discard motions with a knot no forces can balance
+    screen_retimes: int = 2  # slower retries (twice the knots each) of an inertial failure
     # --- contact optimisation ---
     slip_speed: float = 1e-3  # m/s below which a contact point counts as sticking
     facet_margin: float = 0.05  # fingers stay this fraction of a facet away from its ends
@@ -106,6 +113,9 @@ class PlannerOptions:
             _check(isinstance(getattr(self, name), bool), name, "true or false",
                    getattr(self, name))
         _check(self.dt <= MAX_DT, "dt", f"at most {MAX_DT:g} s", self.dt)
+        _check(isinstance(self.time_scale, int | float) and not isinstance(self.time_scale, bool)
+               and 1.0 <= self.time_scale <= MAX_TIME_SCALE, "time_scale",
+               f"a number from 1 to {MAX_TIME_SCALE:g}", self.time_scale)
         _check(self.time_limit <= MAX_TIME_LIMIT, "time_limit", f"at most {MAX_TIME_LIMIT:g} s",
                self.time_limit)
         # The standard (docs/design.md, "Contacts that touch"): no option can loosen it.

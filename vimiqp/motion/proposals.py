@@ -13,6 +13,7 @@ the contact optimisation decides whether it can be executed.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 from dataclasses import dataclass
@@ -33,7 +34,7 @@ from vimiqp.motion.sampling import (
     sample_via,
     vertex_supports,
 )
-from vimiqp.options import PlannerOptions
+from vimiqp.options import MAX_TIME_SCALE, PlannerOptions
 from vimiqp.roadmap import Region
 from vimiqp.scenario import Scenario
 
@@ -98,6 +99,22 @@ class EdgeTries:
                 return motion
             self._made[kind] = motion
         return self._made[kind]
+
+    def slower(self, attempt: int, motion: Motion, scale: float) -> Motion | None:
+        """Try ``attempt``'s motion along the same path with ``scale`` times the knots of
+        each leg (``time_scale``; issue #17): accelerations shrink about as 1 / scale^2.
+        A random try keeps its sampled intermediate and target poses (no new draw); None
+        if the retimed motion would collide."""
+        options = self.edge.options.with_overrides(
+            time_scale=min(self.edge.options.time_scale * scale, MAX_TIME_SCALE))
+        edge = dataclasses.replace(self.edge, options=options)
+        kind = self.kind(attempt)
+        if kind == "random":
+            raw = build_motion(edge.free, edge.scenario.object, self.current, motion.via,
+                               motion.target, motion.kind, options)
+        else:  # the deterministic proposals draw nothing from rng
+            raw = propose(edge, kind, attempt, self.current, self.rng)
+        return settled(edge, self.current, raw)
 
 
 def propose(edge: Edge, kind: str, attempt: int, current: Pose3, rng: np.random.Generator

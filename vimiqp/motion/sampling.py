@@ -103,9 +103,10 @@ def knots(waypoints: list[Pose3], options: PlannerOptions) -> np.ndarray:
         turn = abs(float(b_[2] - a_[2]))
         if dist < 1e-9 and turn < 1e-9:
             continue
-        # smoothstep moves at most 1.5x the mean step in its fastest step
-        n = max(1, math.ceil(1.5 * max(dist / options.max_step_translation,
-                                       turn / options.max_step_rotation)))
+        # smoothstep moves at most 1.5x the mean step in its fastest step; a retimed
+        # motion (``time_scale``) takes that many times more knots
+        n = max(1, math.ceil(options.time_scale * 1.5 * max(
+            dist / options.max_step_translation, turn / options.max_step_rotation)))
         for k in range(1, n + 1):
             u = k / n
             s = 3 * u * u - 2 * u**3
@@ -163,8 +164,9 @@ def pivot_motion(free: BaseGeometry, shape: ObjectShape, current: Pose3, pivot: 
     # Between knots the pose moves on a chord of the arc: keep its dip under the tolerance.
     reach = arm + shape.radius + float(np.hypot(*shape.com))
     chord_step = 2 * math.acos(max(1 - MOTION_TOLERANCE / (2 * reach), -1.0))
-    n = max(1, math.ceil(1.5 * max(abs(turn) / min(options.max_step_rotation, chord_step),
-                                   abs(turn) * arm / options.max_step_translation)))
+    n = max(1, math.ceil(options.time_scale * 1.5 * max(
+        abs(turn) / min(options.max_step_rotation, chord_step),
+        abs(turn) * arm / options.max_step_translation)))
     poses = []
     for k in range(1, n + 1):
         u = k / n
