@@ -22,6 +22,7 @@ from vimiqp.planfile.stats import (
     FinalCto,
     PlanStats,
     RoadmapStats,
+    ScreenStats,
     SearchStats,
     SimulationStats,
     VerificationStats,
@@ -31,7 +32,8 @@ from vimiqp.planfile.stats import (
 
 __all__ = [
     "FORMAT", "STATUSES", "CheckStats", "ContactForce", "FinalCto", "FingerState", "Plan",
-    "PlanObject", "PlanStats", "RoadmapStats", "SearchStats", "SimulationStats", "Status",
+    "PlanObject", "PlanStats", "RoadmapStats", "ScreenStats", "SearchStats", "SimulationStats",
+    "Status",
     "Step", "Vec",
     "VerificationStats", "plan_from_dict", "plan_to_dict", "read_plan", "stats_from_dict",
     "stats_to_dict", "write_plan",

@@ -13,7 +13,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
-__all__ = ["CheckStats", "FinalCto", "PlanStats", "RoadmapStats", "SearchStats",
+__all__ = ["CheckStats", "FinalCto", "PlanStats", "RoadmapStats", "ScreenStats", "SearchStats",
            "SimulationStats", "VerificationStats", "stats_from_dict", "stats_to_dict"]
 
 Json = dict[str, Any]
@@ -119,6 +119,34 @@ class SearchStats:
 
 
 @dataclass(frozen=True)
+class ScreenStats:
+    """The quasi-static screen of sampled motions (issue #17; docs/design.md): knot LPs
+    solved, motions discarded before a contact call, slower retries proposed (time
+    scaling) and how many of them passed, and the time spent screening (s)."""
+
+    knots_screened: int = 0
+    motions_screened_out: int = 0
+    motions_retimed: int = 0
+    retimed_motions_passed: int = 0
+    screen_time_s: float = 0.0
+
+    def to_dict(self) -> Json:
+        return {"knots_screened": self.knots_screened,
+                "motions_screened_out": self.motions_screened_out,
+                "motions_retimed": self.motions_retimed,
+                "retimed_motions_passed": self.retimed_motions_passed,
+                "screen_time_s": self.screen_time_s}
+
+    @classmethod
+    def from_dict(cls, d: Json) -> ScreenStats:
+        return cls(knots_screened=_int(d["knots_screened"]),
+                   motions_screened_out=_int(d["motions_screened_out"]),
+                   motions_retimed=_int(d["motions_retimed"]),
+                   retimed_motions_passed=_int(d["retimed_motions_passed"]),
+                   screen_time_s=_float(d["screen_time_s"]))
+
+
+@dataclass(frozen=True)
 class CheckStats:
     """One check of the independent verification: its worst value (SI units; None when
     there was nothing finite to measure), the threshold, plan-format rule and where."""
@@ -215,6 +243,7 @@ class PlanStats:
     verification: VerificationStats | None = None
     extra: Mapping[str, Any] = field(default_factory=dict)
     simulation: SimulationStats | None = None  # --simulate only
+    screen: ScreenStats | None = None  # the search's quasi-static screen (issue #17)
 
 
 _ROADMAP_KEYS = tuple(RoadmapStats().to_dict())
@@ -223,8 +252,8 @@ _SEARCH_KEYS = tuple(SearchStats().to_dict())
 
 def stats_to_dict(stats: PlanStats) -> Json:
     """The JSON ``stats`` object: roadmap keys, ``planning_time_s``, search keys,
-    ``verification``, ``simulation`` (when simulated), then the extra keys (in the order
-    the planner has always written)."""
+    ``screen`` (when the search sampled motions), ``verification``, ``simulation`` (when
+    simulated), then the extra keys (in the order the planner has always written)."""
     out: Json = {}
     if stats.roadmap is not None:
         out |= stats.roadmap.to_dict()
@@ -232,6 +261,8 @@ def stats_to_dict(stats: PlanStats) -> Json:
         out["planning_time_s"] = stats.planning_time_s
     if stats.search is not None:
         out |= stats.search.to_dict()
+    if stats.screen is not None:
+        out["screen"] = stats.screen.to_dict()
     if stats.verification is not None:
         out["verification"] = stats.verification.to_dict()
     if stats.simulation is not None:
@@ -247,8 +278,10 @@ def stats_from_dict(raw: Mapping[str, Any]) -> PlanStats:
     search = _take(rest, _SEARCH_KEYS, SearchStats.from_dict, SearchStats.to_dict)
     verification = _take(rest, ("verification",), _verification, _verification_dict)
     simulation = _take(rest, ("simulation",), _simulation, _simulation_dict)
+    screen = _take(rest, ("screen",), _screen, _screen_dict)
     return PlanStats(planning_time_s=planning, roadmap=roadmap, search=search,
-                     verification=verification, extra=rest, simulation=simulation)
+                     verification=verification, extra=rest, simulation=simulation,
+                     screen=screen)
 
 
 def _take(rest: Json, keys: tuple[str, ...], build: Callable[[Json], T],
@@ -291,6 +324,14 @@ def _simulation(d: Json) -> SimulationStats:
 
 def _simulation_dict(simulation: SimulationStats) -> Json:
     return {"simulation": simulation.to_dict()}
+
+
+def _screen(d: Json) -> ScreenStats:
+    return ScreenStats.from_dict(_mapping(d["screen"]))
+
+
+def _screen_dict(screen: ScreenStats) -> Json:
+    return {"screen": screen.to_dict()}
 
 
 def _mapping(value: Any) -> Json:

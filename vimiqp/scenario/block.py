@@ -102,6 +102,12 @@ class Block:
             self.fail(name, f"expected a number in {bounds}", value)
         return float(value)
 
+    def flag(self, name: str, default: bool) -> bool:
+        value = self.data.get(name, default)
+        if not isinstance(value, bool):
+            self.fail(name, "expected true or false", value)
+        return value
+
     def integer(self, name: str, default: int, *, lo: int, hi: int) -> int:
         value = self.data.get(name, default)
         if not isinstance(value, int) or isinstance(value, bool):

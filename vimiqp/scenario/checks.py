@@ -63,7 +63,7 @@ FRICTION_KEYS = ("finger", "environment", "ground", "ground_support")
 GROUND_SUPPORTS = ("area", "vertices")
 FINGER_KEYS = ("count", "max_force", *LIMIT_KEYS)
 PLANNER_KEYS = ("slices", "slice_range", "dt", "max_samples", "mccormick_segments", "seed",
-                "time_limit")
+                "time_limit", "screen_knots")
 
 
 def parse_scenario(text: str, source: str) -> Scenario:
@@ -177,6 +177,7 @@ def _planner(block: Block, defaults: PlannerOptions) -> PlannerOptions:
         seed=block.integer("seed", defaults.seed, lo=0, hi=MAX_SEED),
         time_limit=block.number("time_limit", defaults.time_limit, positive=True,
                                 hi=MAX_TIME_LIMIT),
+        screen_knots=block.flag("screen_knots", defaults.screen_knots),
     )
     try:
         return defaults.with_overrides(**values)

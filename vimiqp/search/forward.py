@@ -36,6 +36,7 @@ from vimiqp.roadmap import (
 )
 from vimiqp.scenario import Scenario
 from vimiqp.search.proofs import disprove
+from vimiqp.search.screening import SCREENED_OUT, ScreenTally, screened
 from vimiqp.search.trajectory import Trajectory, plan_from_trajectory
 from vimiqp.search.verdicts import exhausted_message, rejections
 
@@ -86,6 +87,7 @@ class _Search:
     windows_polished: int = 0
     worst_torque: float | None = None  # of m g R, over the kept windows
     last_status: str = ""  # how the last rejected contact call ended (plan_contacts)
+    screen: ScreenTally = field(default_factory=ScreenTally)  # the quasi-static screen
 
     def graph(self) -> tuple[Roadmap, RoadmapValues]:
         """The roadmap and its values (only the forward pass asks, and ``plan`` sets them)."""
@@ -264,6 +266,12 @@ def _try_edge(search: _Search, i: int, j: int, goal: bool) -> bool:
             continue
         # Odd tries rest the object first, so fingers can regrasp before it moves.
         dwell = regrasp_steps(search.scenario, search.options) if attempt % 2 else 0
+        # A motion no forces can balance at some knot never goes to the contact level.
+        motion = screened(search.scenario, search.options, tries, attempt, motion,
+                          search.trajectory.array()[max(0, length - 2):], dwell, search.screen)
+        if motion is None:
+            search.failures[SCREENED_OUT] += 1
+            continue
         search.trajectory.extend(np.array([current] * dwell + list(motion.poses)))
         if _check_contacts(search, length, goal):
             _report(search, i, j, attempt)
@@ -379,7 +387,7 @@ def _report(search: _Search, i: int, j: int, attempt: int) -> None:
 def _search_stats(search: _Search, elapsed: float,
                   roadmap: RoadmapStats | None = None) -> PlanStats:
     """The plan's stats after a search that took ``elapsed`` seconds in all."""
-    return PlanStats(planning_time_s=elapsed, roadmap=roadmap, search=SearchStats(
+    counts = SearchStats(
         nodes_explored=search.nodes_explored, cto_calls=search.cto_calls,
         cto_time_s=search.cto_build + search.cto_solve, cto_build_time_s=search.cto_build,
         cto_solve_time_s=search.cto_solve, motion_time_s=search.motion_time,
@@ -387,7 +395,9 @@ def _search_stats(search: _Search, elapsed: float,
         rejections=dict(search.failures), incremental=search.options.incremental,
         final_cto=None if search.final is None else _final_cto(search.final),
         windows_kept=search.windows_kept, windows_polished=search.windows_polished,
-        worst_torque_residual=search.worst_torque))
+        worst_torque_residual=search.worst_torque)
+    screen = search.screen.stats() if search.roadmap is not None else None  # no sampling
+    return PlanStats(planning_time_s=elapsed, roadmap=roadmap, search=counts, screen=screen)
 
 
 def _final_cto(final: CtoResult) -> FinalCto:
