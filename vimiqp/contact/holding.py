@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 import pyomo.environ as pyo
 from shapely.geometry import LinearRing, LineString, Polygon
+from shapely.geometry.base import BaseGeometry
 
 from vimiqp.contact.environment import detect_contacts, environment_edges, protruding_corners
 from vimiqp.contact.kinematics import body_points_world
@@ -70,15 +71,18 @@ class Holding:
 
 def finger_wrenches(scenario: Scenario, pose: np.ndarray,
                     workspace: tuple[tuple[float, float], ...] | None = None,
-                    margin: float = 0.0) -> list[Wrench]:
+                    margin: float = 0.0, within: BaseGeometry | None = None) -> list[Wrench]:
     """Each facet's finger cone, once at each end of the facet (world frame); with a
     ``workspace`` polygon (issue #15), at the ends of each piece of the facet inside it.
     ``margin`` (a fraction of each facet, the contact model's ``facet_margin``) trims both
-    ends of every facet first: the contact model keeps its fingers that far inside."""
+    ends of every facet first: the contact model keeps its fingers that far inside.
+    ``within`` (world frame), if given, cuts the facets further to where a finger can be."""
     mu = scenario.friction.finger
     world = body_points_world(np.asarray(scenario.object.vertices, dtype=float),
                               pose[None, :])[0]
     reach = None if workspace is None else Polygon(workspace)
+    if within is not None:
+        reach = within if reach is None else reach.intersection(within)
     out = []
     for k in range(len(world)):
         start, end = world[k], world[(k + 1) % len(world)]
@@ -89,7 +93,7 @@ def finger_wrenches(scenario: Scenario, pose: np.ndarray,
     return out
 
 
-def _reachable_pieces(a: np.ndarray, b: np.ndarray, reach: Polygon | None
+def _reachable_pieces(a: np.ndarray, b: np.ndarray, reach: BaseGeometry | None
                       ) -> list[tuple[tuple[float, float], tuple[float, float]]]:
     """The pieces (end points) of segment a-b inside ``reach`` (all of it without one)."""
     if reach is None:

@@ -41,22 +41,26 @@ arrays: a knot costs about a millisecond, a contact call 0.1-3 s.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import linprog
+from shapely.geometry.base import BaseGeometry
 
 from vimiqp.constants import GRAVITY
 from vimiqp.contact.environment import EnvContact, GroundContact, detect_contacts, ground_contacts
 from vimiqp.contact.holding import Wrench, finger_wrenches
 from vimiqp.contact.kinematics import object_kinematics
+from vimiqp.geometry.collision import free_space
 from vimiqp.options import PlannerOptions
-from vimiqp.scenario import Scenario
+from vimiqp.scenario import Environment, Scenario
 
 FORCE_TOLERANCE = 1e-5  # of m 9.81 (N): the force balance met this closely
 TORQUE_TOLERANCE = 1e-5  # of m 9.81 R (N m); a kept window keeps 1e-6 of m g R
 BOUND_MARGIN = 1e-4  # relative slack on each finger's force bound (the LP's tolerances)
+CLEARANCE_SLACK = 1e-6  # m: the finger's free space grown back by this much
 OCTAGON = np.cos(np.pi / 8)  # the contact model's inscribed octagon for table friction
 
 
@@ -170,14 +174,26 @@ Segment = tuple[Wrench, Wrench]  # a reachable piece of a facet: its two ends' c
 
 def _finger_segments(scenario: Scenario, pose: np.ndarray,
                      options: PlannerOptions) -> list[list[Segment]]:
-    """Each finger's reachable facet segments (all fingers the same without workspaces)."""
+    """Each finger's reachable facet segments (all fingers the same without workspaces):
+    the facets within ``facet_margin`` of their ends, where a finger fits in the free
+    space (``finger_clearance``) and, with workspaces, inside the finger's own."""
     p = np.asarray(pose, dtype=float)
     f = scenario.fingers
+    free = finger_clearance(scenario.environment, options.finger_radius)
     if f.limits.workspaces is None:
-        shared = _pairs(finger_wrenches(scenario, p, margin=options.facet_margin))
+        shared = _pairs(finger_wrenches(scenario, p, margin=options.facet_margin, within=free))
         return [shared] * f.count
-    return [_pairs(finger_wrenches(scenario, p, w, margin=options.facet_margin))
+    return [_pairs(finger_wrenches(scenario, p, w, margin=options.facet_margin, within=free))
             for w in f.limits.workspaces]
+
+
+@functools.lru_cache(maxsize=8)
+def finger_clearance(environment: Environment, finger_radius: float) -> BaseGeometry:
+    """Where a finger's centre can be (world frame, m): the free space eroded by the finger
+    radius, as the contact model's world pieces (``contact.freespace.world_pieces``), grown
+    back by CLEARANCE_SLACK so that the solver's tolerances never make it tighter."""
+    eroded = free_space(environment).buffer(-finger_radius, join_style="mitre")
+    return eroded.buffer(CLEARANCE_SLACK)
 
 
 def _pairs(wrenches: list[Wrench]) -> list[Segment]:
@@ -265,7 +281,11 @@ class _KnotLp:
             start += size
         rows, rhs = _octagons(self.free, cones, n, rows, rhs)
         bounds = [(0.0, None)] * cones + [(-g.bound, g.bound) for g in self.free for _ in (0, 1)]
-        result = linprog(np.zeros(n), A_ub=np.vstack(rows), b_ub=np.concatenate(rhs),
+        # the least finger force: a vertex with few loaded segments, so that the hull's
+        # solution is more often one segment per finger already
+        cost = np.zeros(n)
+        cost[:fingers] = 1.0
+        result = linprog(cost, A_ub=np.vstack(rows), b_ub=np.concatenate(rhs),
                          bounds=bounds, method="highs")
         if result.status == 2:  # proven infeasible; anything else passes
             return None
