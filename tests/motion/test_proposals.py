@@ -186,3 +186,29 @@ def test_with_a_finger_speed_no_point_of_the_object_outruns_the_fingers(speed: f
 
 def test_without_a_speed_limit_the_pace_is_unchanged() -> None:
     assert paced_for_fingers(square_scenario(), PlannerOptions()) == PlannerOptions()
+
+
+# --- time scaling (issue #17) ---
+
+
+@pytest.mark.parametrize("attempt", [0, 2, 4])  # straight, pivot, random
+def test_a_slower_try_keeps_the_path_with_twice_the_knots(attempt: int) -> None:
+    """The straight line, the pivot on the floor and a random motion, each retimed with
+    twice the knots: the same end, about twice the knots and a smaller largest
+    acceleration (a quarter in the ideal; 0.4 here, the rounding of the knot counts; the
+    pivot's first knots, within 2 mm of the floor, are settled flat, so its first real
+    step is larger and its peak falls to 0.6 only)."""
+    tries = _tries(ON_FLOOR, there=RIGHT) if attempt != 2 else _tries(ON_FLOOR)
+    motion = tries.motion(attempt)
+    assert motion is not None
+    slower = tries.slower(attempt, motion, 2.0)
+    assert slower is not None and slower.kind == motion.kind
+    assert slower.poses[-1] == pytest.approx(motion.poses[-1], abs=1e-9)
+    assert 2 * len(motion.poses) - 4 <= len(slower.poses) <= 2 * len(motion.poses) + 2
+    start = np.asarray(ON_FLOOR)[None, :]
+
+    def peak(poses: np.ndarray) -> float:
+        padded = np.vstack([start, start, poses])
+        return float(np.max(np.abs(padded[2:] - 2 * padded[1:-1] + padded[:-2])))
+
+    assert peak(slower.poses) < (0.65 if attempt == 2 else 0.45) * peak(motion.poses)
