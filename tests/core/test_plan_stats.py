@@ -15,6 +15,7 @@ from vimiqp.planfile import (
     FinalCto,
     PlanStats,
     RoadmapStats,
+    ScreenStats,
     SearchStats,
     VerificationStats,
     read_plan,
@@ -112,3 +113,17 @@ def test_values_of_the_wrong_type_never_become_typed_fields() -> None:
 def test_a_bench_job_plans_into_its_own_folder_a_batch_job_into_a_named_one() -> None:
     assert BatchJob(file="a.yaml", out="runs").folder("unpeg") == Path("runs/unpeg")
     assert BenchJob(file="a.yaml", out="runs/s0").folder("unpeg") == Path("runs/s0")
+
+
+def test_the_screen_group_is_one_added_key_that_round_trips(tmp_path: Path) -> None:
+    """stats.screen (issue #17) comes after the search keys; a file without it reads as
+    before, and a malformed one is kept verbatim."""
+    screened = dataclasses.replace(FULL, screen=ScreenStats(
+        knots_screened=481, motions_screened_out=8, motions_retimed=2,
+        retimed_motions_passed=1, screen_time_s=3.06))
+    written = _written(screened, tmp_path)
+    assert list(written) == [*PLANNER_ORDER[:-1], "screen", "verification"]
+    assert read_plan(tmp_path / "plan.json").stats == screened
+    odd = stats_to_dict(FULL) | {"screen": {"knots_screened": "many"}}
+    stats = stats_from_dict(odd)
+    assert stats.screen is None and stats.extra == {"screen": {"knots_screened": "many"}}

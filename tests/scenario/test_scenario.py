@@ -138,6 +138,8 @@ def test_planner_block_maps_to_options_in_radians():
     assert (options.slices, options.max_samples, options.mccormick_segments) == (5, 3, 8)
     assert options.slice_range == pytest.approx((-math.pi / 4, math.pi / 4))
     assert (options.dt, options.seed, options.time_limit) == (0.05, 7, 30.0)
+    assert options.screen_knots  # on unless the file switches it off (issue #17)
+    assert not parse_scenario(text + "  screen_knots: false\n", "p.yaml").planner.screen_knots
 
 
 def test_obstacles_inside_the_boundary_are_kept_counter_clockwise():
@@ -229,6 +231,8 @@ BAD_EDITS = [
      "planner.mccormick_segments", "at least 1"),
     ("time_limit", "goal:", "planner: {time_limit: -5}\ngoal:", "planner.time_limit", "positive"),
     ("negative seed", "goal:", "planner: {seed: -1}\ngoal:", "planner.seed", "at least 0"),
+    ("screen not a flag", "goal:", "planner: {screen_knots: 1}\ngoal:", "planner.screen_knots",
+     "true or false"),
     ("start penetrates", "start: [0, 0.1, 0]", "start: [0, 0.09, 0]", "start",
      "penetrates the environment by 0.01 m"),
     ("goal penetrates when turned", "goal: [0.5, 0.1, 90]", "goal: [0.5, 0.1, 45]", "goal",

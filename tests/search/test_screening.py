@@ -11,7 +11,6 @@ import pytest
 import vimiqp.search.forward as forward
 from tests.paths import SCENARIOS
 from vimiqp.contact.screen import screen_motion
-from vimiqp.scenario import Scenario
 from vimiqp.scenario.reader import load_scenario
 from vimiqp.search.trajectory import Trajectory
 
@@ -37,12 +36,6 @@ def test_every_accepted_window_passes_the_screen(monkeypatch, name: str) -> None
         verdict = screen_motion(scenario, poses, first, options)
         assert verdict.passed, (first, verdict)
         assert verdict.knots >= 1
-
-
-def _screened_plan(scenario: Scenario, on: bool) -> tuple[str, int]:
-    plan = forward.plan(scenario, scenario.planner.with_overrides(screen_knots=on))
-    assert plan.stats.search is not None
-    return plan.status, plan.stats.search.cto_calls
 
 
 @pytest.mark.slow
