@@ -88,13 +88,12 @@ PIT = Environment(((-1.0, 0.2), (-0.1, 0.2), (-0.1, 0.0), (0.1, 0.0), (0.1, 0.2)
 def test_in_a_pit_its_size_only_the_top_facet_takes_fingers() -> None:
     """Lifted 1 mm in the pit, the square touches only the pit's walls, whose friction
     opposes the rise: fingers that must keep their 2 mm radius clear of the walls reach
-    only its top facet and can only push it down, so nothing lifts it. With a radius of
-    zero a finger could push from below. (At rest the walls could wedge it by friction,
-    their normal forces being unbounded: the failure counts as inertial.)"""
+    only its top facet and can only push it down, so nothing lifts it, however slowly
+    (not inertial). With a radius of zero a finger could push from below."""
     scenario = dataclasses.replace(_square(), environment=PIT)
     lifted = ((0.0, 0.1, 0.0), (0.0, 0.101, 0.0))
     stuck = _at(scenario, *lifted)
-    assert not stuck.passed and stuck.inertial
+    assert not stuck.passed and not stuck.inertial
     thin = scenario.planner.with_overrides(finger_radius=0.0)
     poses = np.array([lifted[0], lifted[0], lifted[1]])
     assert screen_motion(scenario, poses, 2, thin).passed
@@ -104,12 +103,12 @@ def test_in_a_pit_its_size_only_the_top_facet_takes_fingers() -> None:
 def test_a_slide_on_the_floor_needs_a_push_beyond_its_friction() -> None:
     """Sliding at 0.5 m/s the floor's friction is 0.1 m g = 0.098 N against the motion
     (the cone edge opposing the slip): two fingers of 0.04 N cannot keep the pace, of
-    10 N they can; at rest no finger is needed (so the failure counts as inertial)."""
+    10 N they can. A slower slide has the same friction: the failure is not inertial."""
     slide = (FLOOR, (0.05, 0.1, 0.0), (0.10, 0.1, 0.0))
     history = np.array([FLOOR, *slide])
     assert screen_motion(_square(), history, 3, _square().planner).passed
     weak = screen_motion(_square(force=0.04), history, 3, _square().planner)
-    assert not weak.passed and weak.inertial
+    assert not weak.passed and not weak.inertial
 
 
 def test_the_table_resists_a_push_in_the_traversal_plane() -> None:

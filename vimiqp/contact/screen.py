@@ -73,8 +73,8 @@ class KnotLoad:
     force: tuple[float, float]
     torque: float
 
-    def at_rest(self, scenario: Scenario) -> KnotLoad:
-        """The same knot without its inertial load: -m g and no torque."""
+    def without_inertia(self, scenario: Scenario) -> KnotLoad:
+        """The same knot with a = 0 and alpha = 0: -m g and no torque."""
         m = scenario.object.mass
         return KnotLoad(self.com, (-m * scenario.gravity[0], -m * scenario.gravity[1]), 0.0)
 
@@ -83,8 +83,9 @@ class KnotLoad:
 class Screening:
     """The screen's verdict on a motion. ``passed`` unless a knot's LP was proven
     infeasible; then ``failed_step`` is that knot's index in the poses screened and
-    ``inertial`` says whether it balances at rest (a = 0, alpha = 0), so that a slower
-    motion along the same path might pass. ``knots`` is the number of LPs solved."""
+    ``inertial`` says whether it balances without its inertial load (a = 0, alpha = 0,
+    the same contacts, a sliding one still sliding), so that a slower motion along the
+    same path might pass. ``knots`` is the number of LPs solved."""
 
     passed: bool
     knots: int
@@ -121,22 +122,13 @@ def screen_motion(scenario: Scenario, poses: np.ndarray, first: int,
         solved += 1
         if balances(scenario, poses[t], load, here, table, options):
             continue
-        mu = scenario.friction.environment
-        table_at_rest = list(ground_contacts(scenario, poses[t:t + 1], options.dt,
-                                             options.slip_speed))
+        # Would a slower motion along the same path do? Its accelerations shrink, its
+        # slip directions (and the table's sliding friction) stay: the same contacts.
         solved += 1
-        inertial = balances(scenario, poses[t], load.at_rest(scenario),
-                            [_at_rest(c, mu) for c in here], table_at_rest, options)
+        inertial = balances(scenario, poses[t], load.without_inertia(scenario), here, table,
+                            options)
         return Screening(False, solved, t, inertial)
     return Screening(True, solved)
-
-
-def _at_rest(contact: EnvContact, mu: float) -> EnvContact:
-    """The contact of the knot at rest: its whole cone (nothing slides)."""
-    normal = np.asarray(contact.normal)
-    tangent = np.array([normal[1], -normal[0]])
-    rays = (tuple(normal + mu * tangent), tuple(normal - mu * tangent))
-    return EnvContact(contact.step, contact.point, contact.normal, rays, False)
 
 
 MAX_ASSIGNMENTS = 100  # facet choices tried at one knot; beyond it the hull LP decides
