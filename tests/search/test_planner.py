@@ -69,13 +69,20 @@ def test_gap_too_narrow_at_every_angle_is_no_path() -> None:
 @pytest.mark.slow
 def test_too_heavy_for_the_fingers_is_exhausted() -> None:
     """Two fingers of 10 N cannot push a 50 kg block against floor friction (49 N); the
-    search rejects every motion, but proves nothing (the block rests on the floor)."""
+    search rejects every motion, but proves nothing (the block rests on the floor). The
+    quasi-static screen (issue #17) rejects them before any contact call; without it the
+    contact optimisation does."""
     heavy = dataclasses.replace(_slide(mass=50.0, time_limit=60.0, max_samples=2),
                                 fingers=Fingers(2, 10.0))
     result = plan(heavy, heavy.planner, np.random.default_rng(0))
     assert result.status == "exhausted"
     search = result.stats.search
-    assert search is not None and "contact optimisation infeasible" in search.rejections
+    assert search is not None and "quasi-static screen" in search.rejections
+    assert search.cto_calls == 0
+    unscreened = plan(heavy, heavy.planner.with_overrides(screen_knots=False),
+                      np.random.default_rng(0))
+    assert unscreened.status == "exhausted" and unscreened.stats.search is not None
+    assert "contact optimisation infeasible" in unscreened.stats.search.rejections
 
 
 @pytest.mark.slow
