@@ -32,10 +32,11 @@ from vimiqp.search.forward import plan
 from vimiqp.verify import verify_plan
 
 VIMIQP = Path(sys.executable).with_name("vimiqp")
-# The sagittal unpeg is the slowest task (about 26 s on the 2-core machine, docs/
-# performance.md): it is still planning when interrupted after 4 s, and a 3 s limit always
-# ends it as a timeout. If it ever solves that quickly, pick another scenario.
-HARD = ROOT / "scenarios" / "unpeg.yaml"
+# The T unpeg is the slowest task (about 67 s on the 2-core machine since the compiled
+# HiGHS session, docs/performance.md; the sagittal unpeg, used before, now takes 3 s): it
+# is still planning when interrupted after 4 s, and a 3 s limit always ends it as a
+# timeout. If it ever solves that quickly, pick another scenario.
+HARD = ROOT / "scenarios" / "t-unpeg.yaml"
 
 
 def _interrupt(args: list[str], after_s: float) -> subprocess.CompletedProcess[str]:
@@ -79,7 +80,7 @@ def test_ctrl_c_during_plan_exits_130_and_writes_nothing(tmp_path: Path) -> None
 
 @pytest.mark.slow
 def test_ctrl_c_during_batch_stops_workers_and_writes_no_summary(tmp_path: Path) -> None:
-    scenarios = [str(HARD), str(ROOT / "scenarios" / "t-unpeg.yaml")]  # t-unpeg: ~11 s
+    scenarios = [str(HARD), str(ROOT / "scenarios" / "peg.yaml")]  # peg: about 20 s
     done = _interrupt(["batch", *scenarios, "--jobs", "2", "--out", str(tmp_path)],
                       after_s=5.0)
     assert done.returncode == 130, done.stderr
@@ -90,14 +91,14 @@ def test_ctrl_c_during_batch_stops_workers_and_writes_no_summary(tmp_path: Path)
 
 @pytest.mark.slow
 def test_time_limit_is_honoured(tmp_path: Path) -> None:
-    """The sagittal unpeg needs much more than 3 s: the plan is a timeout saying what it explored,
+    """The T unpeg needs much more than 3 s: the plan is a timeout saying what it explored,
     back within 6 s (the slack is the last contact solve and model building)."""
     started = time.perf_counter()
     result = CliRunner().invoke(cli, ["plan", str(HARD), "--time-limit", "3", "--no-render",
                                       "--out", str(tmp_path), "-q"])
     elapsed = time.perf_counter() - started
     assert result.exit_code == 1, result.output
-    written = json.loads((tmp_path / "unpeg" / "plan.json").read_text())
+    written = json.loads((tmp_path / "t-unpeg" / "plan.json").read_text())
     assert written["status"] == "timeout" and written["steps"] == []
     assert "time limit of 3 s" in written["message"] and "edges" in written["message"]
     assert elapsed < 6.0, f"took {elapsed:.1f} s for a 3 s limit"
@@ -141,7 +142,8 @@ def test_no_path_names_the_slices_in_file_and_summary(tmp_path: Path) -> None:
 @pytest.mark.slow
 def test_exhausted_counts_rejections_per_reason(tmp_path: Path) -> None:
     """A 50 kg block against floor friction (49 N) and two 10 N fingers: every motion is
-    rejected by the contact optimisation, and both the file and the summary say so."""
+    rejected, by the quasi-static screen before any contact call (its knots cannot balance
+    with 20 N of finger force), and both the file and the summary say so."""
     file = _scenario_file(tmp_path, "heavy", BOX_TEXT,
                           "[0, 0.1, 0]", "[0.15, 0.1, 0]", extra="  mass: 50\n")
     result = CliRunner().invoke(cli, ["plan", file, "--out", str(tmp_path), "--no-render"])
@@ -149,11 +151,12 @@ def test_exhausted_counts_rejections_per_reason(tmp_path: Path) -> None:
     written = json.loads((tmp_path / "heavy" / "plan.json").read_text())
     assert written["status"] == "exhausted"
     stats = written["stats"]
-    assert stats["rejections"].get("contact optimisation infeasible", 0) >= 1
+    assert stats["rejections"].get("quasi-static screen", 0) >= 1
+    assert stats["cto_calls"] == 0
     assert stats["edges_tried"] >= 1 and stats["samples_tried"] >= stats["edges_tried"]
-    assert "contact optimisation infeasible" in written["message"]
+    assert "quasi-static screen" in written["message"]
     assert f"{stats['edges_tried']} edges" in result.stdout
-    assert "rejected: " in result.stdout and "contact optimisation infeasible" in result.stdout
+    assert "rejected: " in result.stdout and "quasi-static screen" in result.stdout
 
 
 @st.composite

@@ -45,13 +45,20 @@ def _summary(out: Path) -> dict[str, Any]:
 
 
 def _plans(out: Path) -> dict[str, Any]:
-    """Each run's plan.json (by folder) without the keys that hold wall-clock times."""
+    """Each run's plan.json (by folder) without the keys that hold wall-clock times (at any
+    depth of its stats: the screen's ``screen_time_s`` is nested)."""
     plans = {}
     for path in sorted(out.rglob("plan.json")):
         plan = json.loads(path.read_text())
-        plan["stats"] = {k: v for k, v in plan["stats"].items() if not k.endswith("time_s")}
+        plan["stats"] = _without_times(plan["stats"])
         plans[str(path.parent.relative_to(out))] = plan
     return plans
+
+
+def _without_times(stats: Any) -> Any:
+    if not isinstance(stats, dict):
+        return stats
+    return {k: _without_times(v) for k, v in stats.items() if not k.endswith("time_s")}
 
 
 @pytest.mark.slow

@@ -53,14 +53,17 @@ def test_paper_unpeg_strategy_lands_only_with_exact_support() -> None:
     in its last knots the far end hovers millimetres above the floor, and the 2 mm
     tolerance used to let the floor carry it there. With a force only where bodies touch,
     the fingers and the rim alone cannot hold it (mu = 0.1). The search finds other
-    motions (every seed of unpeg.yaml solves, docs/performance.md)."""
+    motions (every seed of unpeg.yaml solves, docs/performance.md). The legs up to the
+    first turn solve and already pivot on the rim. (Up to the second turn they solved
+    before the compiled HiGHS session of issue #16; the contacts kept in the earlier windows
+    differ since, and with them what the later windows can do.)"""
     scenario = load_scenario(SCENARIOS / "unpeg.yaml")
     options = scenario.planner.with_overrides(time_limit=120.0)
     plan = plan_contacts(scenario, _unpeg_legs(), options, final_cost=False)
     assert plan.status == "infeasible"
     assert plan.message.startswith("leg 4 (steps 52..) has no contacts")
-    # The legs before it were solved: it pivots on the rim in the second turn already.
-    early = plan_contacts(scenario, _unpeg_legs()[:4], options, final_cost=False)
+    # The legs up to the first turn are solved, and it pivots on the rim in that turn.
+    early = plan_contacts(scenario, _unpeg_legs()[:3], options, final_cost=False)
     assert early.status == "solved"
     at_rim = [f for s in early.steps for f in s.environment_forces
               if np.hypot(*(np.asarray(f.point) - RIM)) < 1e-4]
@@ -72,13 +75,14 @@ def test_bar_cannot_be_laid_flat_onto_a_finger() -> None:
     """The same turns about the bar's own corner on the right floor end with the bar flat
     on the floor: the finger that holds it back from below would be crushed, and with
     mu = 0.1 nothing else can (a push on the far end slides the corner). Infeasible at
-    the second turn already (since issue #13: exact contacts; before, the last), which is
-    why the paper's strategy lays it across the hole."""
+    the third turn (leg 4) already, given the contacts kept before it (the second turn with
+    the contacts of pyomo's HiGHS interface before issue #16; the last before issue #13's
+    exact contacts), which is why the paper's strategy lays it across the hole."""
     scenario = load_scenario(SCENARIOS / "unpeg.yaml")
     legs = _unpeg_legs(stand=(0.22, 0.3, 0.0), pivot=np.array([0.30, 0.0]))
     plan = plan_contacts(scenario, legs[:5], scenario.planner, final_cost=False)
     assert plan.status == "infeasible"
-    assert plan.message.startswith("leg 3 ")
+    assert plan.message.startswith("leg 4 ")
 
 
 def test_supports_prefer_a_pose_where_the_bar_can_stand() -> None:

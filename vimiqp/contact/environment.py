@@ -70,9 +70,18 @@ def _cone_rays(normal: np.ndarray, slip: np.ndarray, mu: float, slip_speed: floa
     return (tuple(normal + mu * tangent), tuple(normal - mu * tangent)), False
 
 
+# Seen: a scripted knot at exactly 1e-4 m from the floor was a contact here and 1e-4 +
+# 2.9e-18 m in verify, which failed the plan (tests/search/test_guided.py).
+TOUCH_MARGIN = 1e-6
+
+
 def detect_contacts(scenario: Scenario, poses: np.ndarray, dt: float, tolerance: float,
                     slip_speed: float) -> tuple[EnvContact, ...]:
-    """All environment contacts along the trajectory (poses: T x 3, world frame)."""
+    """All environment contacts along the trajectory (poses: T x 3, world frame): the pairs
+    closer than ``tolerance`` (m) by a relative margin of TOUCH_MARGIN, so that a pair at
+    the tolerance itself, which an independent recomputation (``vimiqp verify``) may find
+    a few 1e-18 m beyond it, carries no force."""
+    tolerance *= 1.0 - TOUCH_MARGIN
     mu = scenario.friction.environment
     body = np.asarray(scenario.object.vertices, dtype=float)
     world = body_points_world(body, poses)
