@@ -51,8 +51,8 @@ INF = highspy.kHighsInf
 class CompiledRow(NamedTuple):
     """One constraint as HiGHS holds it: lower <= sum(coefficient x[column]) <= upper.
 
-    A tuple of tuples and floats, which the garbage collector stops tracking: a model's
-    thousands of rows then add nothing to its full collections."""
+    Kept only until HiGHS has it (then only its bounds are kept, to restore a freed row);
+    a tuple, so that the garbage collector stops tracking it meanwhile."""
 
     columns: tuple[int, ...]
     coefficients: tuple[float, ...]
@@ -112,7 +112,8 @@ class CompiledHighs:
         self._lower, self._upper, self._integer = lower, upper, integer
         self._cons: list[Any] = constraints
         self._row = {id(c): i for i, c in enumerate(constraints)}
-        self._compiled = rows
+        # Each row's own bounds, to restore a freed row: its coefficients live in HiGHS.
+        self._bounds = [(r.lower, r.upper) for r in rows]
         self._freed: set[int] = set()  # rows of deactivated constraints (by id)
         start, index, coefficient = _column_wise(rows, len(self._vars))
         lp = highspy.HighsLp()
@@ -210,9 +211,7 @@ class CompiledHighs:
         self._vars = [v for v, k in zip(self._vars, keep, strict=True) if k]
         self._lower, self._upper = self._lower[keep], self._upper[keep]
         self._integer = self._integer[keep]
-        renumber = np.cumsum(keep) - 1
         self._col = {id(v): j for j, v in enumerate(self._vars)}
-        self._compiled = [_renumbered(r, renumber) for r in self._compiled]
         self._objective = None  # costs were indexed by the old columns: sent again
         self._objectives = {}
 
@@ -233,8 +232,8 @@ class CompiledHighs:
         if not rows:
             return
         index = np.array(rows, dtype=np.int32)
-        lower = np.array([-INF if free else self._compiled[i].lower for i in rows])
-        upper = np.array([INF if free else self._compiled[i].upper for i in rows])
+        lower = np.array([-INF if free else self._bounds[i][0] for i in rows])
+        upper = np.array([INF if free else self._bounds[i][1] for i in rows])
         self._check(self.highs.changeRowsBounds(  # type: ignore[attr-defined] # not in the stub
             index.size, index, lower, upper),
                     "changeRowsBounds")
@@ -250,7 +249,7 @@ class CompiledHighs:
         for i in gone:
             self._freed.discard(id(self._cons[i]))
         self._cons = [c for i, c in enumerate(self._cons) if i not in dropped]
-        self._compiled = [r for i, r in enumerate(self._compiled) if i not in dropped]
+        self._bounds = [b for i, b in enumerate(self._bounds) if i not in dropped]
         self._row = {id(c): i for i, c in enumerate(self._cons)}
 
     def _add_rows(self, new: list[Any]) -> None:
@@ -263,7 +262,7 @@ class CompiledHighs:
                                        start, index, value), "addRows")
         first = len(self._cons)
         self._cons.extend(new)
-        self._compiled.extend(rows)
+        self._bounds.extend((r.lower, r.upper) for r in rows)
         self._row.update({id(c): first + k for k, c in enumerate(new)})
 
     def _sync_objective(self) -> None:
@@ -382,8 +381,3 @@ def _attached(data: Any) -> bool:
     is deleted, perhaps garbage-collected, otherwise)."""
     owner = data.parent_component()
     return owner is not None and owner.parent_block() is not None
-
-
-def _renumbered(row: CompiledRow, renumber: np.ndarray) -> CompiledRow:
-    return CompiledRow(tuple(int(renumber[j]) for j in row.columns), row.coefficients,
-                       row.lower, row.upper)
