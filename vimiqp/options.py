@@ -19,6 +19,7 @@ MAX_SLICES = 360
 MAX_SAMPLES = 1000
 MAX_MCCORMICK_SEGMENTS = 100
 MAX_SEED = 2**32 - 1
+MAX_PLAN_COST_ROUNDS = 1000
 MAX_DT = 10.0  # seconds
 MAX_TIME_LIMIT = 1e6  # seconds (11.6 days)
 MAX_CONTACT_DISTANCE = 1e-4  # m: a force acts only where bodies are this close
@@ -30,6 +31,7 @@ WHOLE_RANGES: dict[str, tuple[int, int]] = {
     "mccormick_segments": (1, MAX_MCCORMICK_SEGMENTS), "seed": (0, MAX_SEED),
     "coarse_segments": (1, MAX_MCCORMICK_SEGMENTS), "polish_rounds": (0, 100),
     "grasp_candidates": (0, 1000), "grasp_min_steps": (1, 10**6), "oa_iterations": (1, 1000),
+    "plan_cost_rounds": (0, MAX_PLAN_COST_ROUNDS),
     "window": (0, 1000), "wide_window": (0, 1000), "dwell_steps": (0, 1000),
     "chunk_steps": (1, 1000), "mip_node_limit": (1, 10**9), "sweep_rounds": (0, 100),
     "screen_retimes": (0, 5)}
@@ -39,7 +41,7 @@ NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", 
                 "facet_margin", "finger_reach", "weight_force", "weight_acceleration",
                 "weight_margin")
 FLAGS = ("pivot_samples", "every_proposal", "exact_polish", "incremental", "finger_sweeps",
-         "screen_knots")
+         "screen_knots", "qp_by_cutting_planes", "plan_cost")
 MAX_TIME_SCALE = 64.0  # a motion's knots per leg at most this many times the paced number
 
 @dataclass(frozen=True)
@@ -89,6 +91,12 @@ class PlannerOptions:
     grasp_candidates: int = 16  # constant grasps tried before a feasibility call's MILP
     grasp_min_steps: int = 10  # ... in calls of at least this many steps (short: MILP first)
     oa_iterations: int = 20  # outer-approximation rounds of the final (cost) solve
+    # the final cost J over the whole plan, from the plan's contacts (issue #16), instead
+    # of over the last window; and its outer-approximation masters for a proven bound
+    # (each up to mip_node_limit nodes; none by default: slow, search/plan_cost.py)
+    plan_cost: bool = True
+    plan_cost_rounds: int = 0
+    qp_by_cutting_planes: bool = False  # fixed-schedule QPs as LPs on J's cuts (convex.py)
     incremental: bool = True  # solve only a window of recent steps plus the new motion
     window: int = 2  # steps of the accepted prefix left free in incremental mode
     wide_window: int = 8  # prefix steps freed on a retry when the narrow window fails

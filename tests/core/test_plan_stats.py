@@ -34,7 +34,8 @@ FULL = PlanStats(
         cto_solve_time_s=7.51, motion_time_s=0.06, edges_tried=3, samples_tried=15,
         rejections={"collision": 6, "contact optimisation infeasible": 10}, incremental=True,
         final_cto=FinalCto(objective=295.1, lower_bound=207.6, gap=0.296,
-                           torque_residual=6.7e-16, polished=True),
+                           torque_residual=6.7e-16, polished=True, steps=41, whole_plan=True,
+                           start_objective=512.5, improved=True),
         windows_kept=9, windows_polished=8, worst_torque_residual=3.1e-15),
     verification=VerificationStats(passed=False, checks=(
         CheckStats("penetration", 2, 9.7e-5, 1e-3, True, "between steps 7 and 8 (s=0.50)"),
@@ -67,8 +68,22 @@ def test_plan_stats_round_trip_through_write_and_read_exactly(tmp_path: Path) ->
     assert read_plan(tmp_path / "plan.json").stats == FULL
     assert list(written) == PLANNER_ORDER
     assert written["final_cto"] == {"objective": 295.1, "lower_bound": 207.6, "gap": 0.296,
-                                    "torque_residual": 6.7e-16, "polished": True}
+                                    "torque_residual": 6.7e-16, "polished": True, "steps": 41,
+                                    "whole_plan": True, "start_objective": 512.5,
+                                    "improved": True}
     assert written["verification"]["checks"][1]["value"] is None
+
+
+def test_a_final_cost_written_before_the_whole_plan_keys_is_kept_as_it_was(
+        tmp_path: Path) -> None:
+    """Files from before issue #16's whole-plan cost lack its four keys: their search
+    block is not given the new keys' defaults, it is written back exactly as read."""
+    raw = stats_to_dict(FULL)
+    raw["final_cto"] = {"objective": 1.5, "lower_bound": 1.4, "gap": 0.07,
+                        "torque_residual": 1e-16, "polished": True}
+    stats = read_plan(_file_with_stats(raw, tmp_path)).stats
+    assert stats.search is None and stats.extra["final_cto"] == raw["final_cto"]
+    assert _written(stats, tmp_path) == raw
 
 
 def test_each_level_that_did_not_run_writes_no_keys(tmp_path: Path) -> None:

@@ -140,6 +140,9 @@ def test_planner_block_maps_to_options_in_radians():
     assert (options.dt, options.seed, options.time_limit) == (0.05, 7, 30.0)
     assert options.screen_knots  # on unless the file switches it off (issue #17)
     assert not parse_scenario(text + "  screen_knots: false\n", "p.yaml").planner.screen_knots
+    assert (options.plan_cost, options.plan_cost_rounds) == (True, 0)  # issue #16
+    whole = parse_scenario(text + "  plan_cost: false\n  plan_cost_rounds: 3\n", "p.yaml")
+    assert (whole.planner.plan_cost, whole.planner.plan_cost_rounds) == (False, 3)
 
 
 def test_obstacles_inside_the_boundary_are_kept_counter_clockwise():
@@ -233,6 +236,10 @@ BAD_EDITS = [
     ("negative seed", "goal:", "planner: {seed: -1}\ngoal:", "planner.seed", "at least 0"),
     ("screen not a flag", "goal:", "planner: {screen_knots: 1}\ngoal:", "planner.screen_knots",
      "true or false"),
+    ("plan cost not a flag", "goal:", "planner: {plan_cost: yes please}\ngoal:",
+     "planner.plan_cost", "true or false"),
+    ("negative plan cost rounds", "goal:", "planner: {plan_cost_rounds: -1}\ngoal:",
+     "planner.plan_cost_rounds", "at least 0"),
     ("start penetrates", "start: [0, 0.1, 0]", "start: [0, 0.09, 0]", "start",
      "penetrates the environment by 0.01 m"),
     ("goal penetrates when turned", "goal: [0.5, 0.1, 90]", "goal: [0.5, 0.1, 45]", "goal",

@@ -13,9 +13,10 @@ from shapely.geometry import Point, Polygon
 
 from vimiqp.contact.holding import holding_at_rest
 from vimiqp.finger_limits import FingerLimits
+from vimiqp.motion.proposals import regrasp_steps
 from vimiqp.scenario import Environment, Fingers, ObjectShape, Pose, Scenario
 from vimiqp.scenario.robots import YUMI
-from vimiqp.search.forward import plan, regrasp_steps
+from vimiqp.search.forward import plan
 from vimiqp.verify import verify_plan
 
 SQUARE = ((-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1))

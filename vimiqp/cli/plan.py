@@ -21,7 +21,7 @@ from vimiqp.cli.common import (
     setup_logging,
     stderr,
 )
-from vimiqp.planfile import Plan, PlanStats, SearchStats, SimulationStats
+from vimiqp.planfile import FinalCto, Plan, PlanStats, SearchStats, SimulationStats
 from vimiqp.runs.pipeline import PlanOutcome, plan_to_folder
 from vimiqp.runs.simulation import SIMULATION_FILES
 from vimiqp.scenario.reader import load_scenario
@@ -92,6 +92,14 @@ def _plan_with_progress(scenario: Any, options: Any, folder: Path, render: bool,
         return plan_to_folder(scenario, options, folder, render, progress, started, simulate)
 
 
+def _cost(final: FinalCto | None) -> str:
+    """The whole plan's cost J, and J as the search left it (issue #16)."""
+    if final is None or not final.whole_plan or final.objective is None:
+        return ""
+    return f", cost J {final.objective:.6g} over the plan ({final.start_objective:.6g} " \
+        "as searched)"
+
+
 def summary(result: Plan, path: Path, verified: bool) -> str:
     """The few lines printed after a plan: status, time, sizes, gap, verify, path."""
     stats = result.stats
@@ -101,7 +109,7 @@ def summary(result: Plan, path: Path, verified: bool) -> str:
         f"{result.scenario}: {_verdict(result, verified)} in {stats.planning_time_s or 0:.2f} s",
         f"  steps {len(result.steps)}, region path {len(result.node_path)}, "
         f"contact calls {search.cto_calls}, final gap "
-        + ("-" if gap is None else f"{gap:.2e}"),
+        + ("-" if gap is None else f"{gap:.2e}") + _cost(search.final_cto),
         f"  verify: {'pass' if verified else 'FAIL'}",
         f"  plan: {path}",
     ]

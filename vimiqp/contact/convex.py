@@ -58,20 +58,26 @@ def cost_value(h: ModelHandles) -> float:
 
 
 def fixed_solve(h: ModelHandles, session: SolverSession, deadline: float,
-                quadratic: bool) -> FixedSolve:
+                quadratic: bool, by_cutting_planes: bool = False) -> FixedSolve:
     """Solve with the schedule fixed: J's QP if ``quadratic``, else the model's own
     objective (J's epigraph with its cuts, or zero for feasibility)."""
     if quadratic:
-        return solve_qp(h, session, deadline)
+        return solve_qp(h, session, deadline, by_cutting_planes)
     return FixedSolve(session.solve(time_left(deadline), rel_gap=FIXED_GAP))
 
 
-def solve_qp(h: ModelHandles, session: SolverSession, deadline: float) -> FixedSolve:
+def solve_qp(h: ModelHandles, session: SolverSession, deadline: float,
+             by_cutting_planes: bool = False) -> FixedSolve:
     """J's QP with the schedule fixed.
 
     HiGHS's active-set QP solver sometimes ends in "Solve error" (optimal but with ~1e-5
     primal infeasibility, cf. ERGO-Code/HiGHS#2973) or cycles until its iteration limit at
-    its feasible start; then the same convex problem is solved by cutting planes."""
+    its feasible start; then the same convex problem is solved by cutting planes. With
+    ``by_cutting_planes`` it is solved so from the start: the whole plan's QP (53 steps of
+    the unpeg) took HiGHS's QP solver its 10,000 iterations, 24 s, where an LP takes
+    0.13 s (``options.qp_by_cutting_planes``)."""
+    if by_cutting_planes:
+        return FixedSolve(_cutting_planes(h, session, deadline), by_cutting_planes=True)
     with objective(h, quadratic_cost(h)):
         outcome = session.solve(time_left(deadline), rel_gap=FIXED_GAP)
     if outcome.status == "optimal":

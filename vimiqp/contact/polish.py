@@ -146,7 +146,8 @@ def _exact_solve(h: ModelHandles, P: CtoProblem, session: SolverSession,  # noqa
     held = h.contact_point if factor == "s" else h.normal_force
     variables = list(held.values())
     with pinned_here(variables), temporary_cuts(h, _exact_rows(h, P, factor)):
-        return fixed_solve(h, session, deadline, quadratic)
+        return fixed_solve(h, session, deadline, quadratic,
+                           by_cutting_planes=P.options.qp_by_cutting_planes)
 
 
 def _exact_rows(h: ModelHandles, P: CtoProblem, factor: Factor) -> list[Any]:  # noqa: N803

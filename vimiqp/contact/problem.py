@@ -44,6 +44,16 @@ class FingerBoundary:
 
 
 @dataclass(frozen=True)
+class KnownContacts:
+    """Exact contacts of every optimised step, e.g. the plan the search stitched from its
+    windows: the facet each finger holds, ``facets[finger][step - first_step]`` (None:
+    off), and its contact point ``s`` there (0..1 along the facet; 0 when off)."""
+
+    facets: tuple[tuple[int | None, ...], ...]
+    s: tuple[tuple[float, ...], ...]
+
+
+@dataclass(frozen=True)
 class CtoProblem:
     """One CTO instance: trajectory data plus which steps are optimised."""
 
@@ -79,6 +89,9 @@ class CtoProblem:
     # pieces (world frame; empty without workspaces)
     limits: FingerLimits = field(default_factory=FingerLimits)
     workspace_pieces: tuple[tuple[HalfPlanes, ...], ...] = ()
+    # exact contacts known beforehand (a plan's own), from which a cost call starts
+    # (the whole plan's cost, issue #16)
+    start: KnownContacts | None = None
 
     @property
     def steps(self) -> range:

@@ -62,6 +62,17 @@ def paced_for_fingers(scenario: Scenario, options: PlannerOptions) -> PlannerOpt
         max_step_rotation=min(options.max_step_rotation, reach / (2 * arm)))
 
 
+def regrasp_steps(scenario: Scenario, options: PlannerOptions) -> int:
+    """Rest steps before a motion on odd tries: ``dwell_steps``, or with a finger speed
+    limit (issue #15) enough steps for a finger to cross the object, 2 R at the speed's
+    inscribed-polygon reach per step (R: the object's radius about its centre of mass)."""
+    per_step = scenario.fingers.limits.step_reach(options.dt)
+    if per_step is None:
+        return options.dwell_steps
+    return max(options.dwell_steps, math.ceil(2 * scenario.object.radius / per_step))
+
+
+
 @dataclass(frozen=True)
 class Edge:
     """One edge of the forward pass: from region ``here`` into ``there`` (for the final

@@ -45,27 +45,42 @@ class RoadmapStats:
 
 @dataclass(frozen=True)
 class FinalCto:
-    """The last contact optimisation, the one with the quadratic cost: its objective
+    """The last contact optimisation, the one with the quadratic cost J: its objective
     (upper bound), the proven lower bound, their relative gap, the exact torque residual
-    (N m) and whether the solution was polished. None: the solver did not report it."""
+    (N m) and whether the solution was polished. None: the solver did not report it.
+
+    Added keys (issue #16): ``steps``, how many steps the cost covers (the whole plan's
+    when ``whole_plan``, else the last window's; None in older files);
+    ``start_objective``, the whole plan's J as the search stitched it from its windows,
+    before the whole-plan call; ``improved``, whether that call's contacts replaced the
+    stitched ones (else the objective is the stitched plan's J)."""
 
     objective: float | None = None
     lower_bound: float | None = None
     gap: float | None = None
     torque_residual: float | None = None
     polished: bool = False
+    steps: int | None = None
+    whole_plan: bool = False
+    start_objective: float | None = None
+    improved: bool = False
 
     def to_dict(self) -> Json:
         return {"objective": self.objective, "lower_bound": self.lower_bound,
                 "gap": self.gap, "torque_residual": self.torque_residual,
-                "polished": self.polished}
+                "polished": self.polished, "steps": self.steps,
+                "whole_plan": self.whole_plan, "start_objective": self.start_objective,
+                "improved": self.improved}
 
     @classmethod
     def from_dict(cls, d: Json) -> FinalCto:
         return cls(objective=_maybe_float(d["objective"]),
                    lower_bound=_maybe_float(d["lower_bound"]), gap=_maybe_float(d["gap"]),
                    torque_residual=_maybe_float(d["torque_residual"]),
-                   polished=_bool(d["polished"]))
+                   polished=_bool(d["polished"]), steps=_maybe_int(d["steps"]),
+                   whole_plan=_bool(d["whole_plan"]),
+                   start_objective=_maybe_float(d["start_objective"]),
+                   improved=_bool(d["improved"]))
 
 
 @dataclass(frozen=True)

@@ -20,6 +20,7 @@ from vimiqp.geometry.collision import free_space, object_polygon, penetration_de
 from vimiqp.options import (
     MAX_DT,
     MAX_MCCORMICK_SEGMENTS,
+    MAX_PLAN_COST_ROUNDS,
     MAX_SAMPLES,
     MAX_SEED,
     MAX_SLICES,
@@ -63,7 +64,7 @@ FRICTION_KEYS = ("finger", "environment", "ground", "ground_support")
 GROUND_SUPPORTS = ("area", "vertices")
 FINGER_KEYS = ("count", "max_force", *LIMIT_KEYS)
 PLANNER_KEYS = ("slices", "slice_range", "dt", "max_samples", "mccormick_segments", "seed",
-                "time_limit", "screen_knots")
+                "time_limit", "screen_knots", "plan_cost", "plan_cost_rounds")
 
 
 def parse_scenario(text: str, source: str) -> Scenario:
@@ -178,6 +179,9 @@ def _planner(block: Block, defaults: PlannerOptions) -> PlannerOptions:
         time_limit=block.number("time_limit", defaults.time_limit, positive=True,
                                 hi=MAX_TIME_LIMIT),
         screen_knots=block.flag("screen_knots", defaults.screen_knots),
+        plan_cost=block.flag("plan_cost", defaults.plan_cost),
+        plan_cost_rounds=block.integer("plan_cost_rounds", defaults.plan_cost_rounds, lo=0,
+                                       hi=MAX_PLAN_COST_ROUNDS),
     )
     try:
         return defaults.with_overrides(**values)

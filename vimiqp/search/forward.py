@@ -11,7 +11,6 @@ never exceptions.
 from __future__ import annotations
 
 import logging
-import math
 import time
 from collections import Counter
 from collections.abc import Callable
@@ -24,7 +23,7 @@ from vimiqp.constants import GRAVITY
 from vimiqp.contact import CtoResult, build_problem, solve_cto
 from vimiqp.geometry.collision import free_space
 from vimiqp.geometry.surfaces import settle_poses, world_surfaces
-from vimiqp.motion.proposals import Edge, EdgeTries, paced_for_fingers
+from vimiqp.motion.proposals import Edge, EdgeTries, paced_for_fingers, regrasp_steps
 from vimiqp.options import PlannerOptions
 from vimiqp.planfile import FinalCto, Plan, PlanStats, RoadmapStats, SearchStats
 from vimiqp.roadmap import (
@@ -35,10 +34,11 @@ from vimiqp.roadmap import (
     value_iteration,
 )
 from vimiqp.scenario import Scenario
+from vimiqp.search.plan_cost import PlanCost, exact_enough, optimise_plan_cost
 from vimiqp.search.proofs import disprove
 from vimiqp.search.screening import SCREENED_OUT, ScreenTally, screened
 from vimiqp.search.trajectory import Trajectory, plan_from_trajectory
-from vimiqp.search.verdicts import exhausted_message, rejections
+from vimiqp.search.verdicts import exhausted_message, leg_verdict, rejections
 
 log = logging.getLogger(__name__)
 Progress = Callable[[dict[str, Any]], None]
@@ -83,6 +83,7 @@ class _Search:
     edges_tried: int = 0
     samples_tried: int = 0
     final: CtoResult | None = None
+    whole: PlanCost | None = None  # the final cost over the whole plan
     windows_kept: int = 0
     windows_polished: int = 0
     worst_torque: float | None = None  # of m g R, over the kept windows
@@ -131,6 +132,8 @@ def plan(scenario: Scenario, options: PlannerOptions | None = None,
                      deadline, progress, free=free_space(scenario.environment))
     search.trajectory.extend(np.array([scenario.start.as_tuple()]))
     status, message, path = _run(search)
+    if status == "solved":
+        status, message = _whole_plan_cost(search)
     stats = _search_stats(search, time.perf_counter() - start, roadmap_stats)
     return plan_from_trajectory(scenario, search.trajectory, status, message, stats, path)
 
@@ -163,22 +166,31 @@ def plan_contacts(scenario: Scenario, legs: list[np.ndarray],
                                  surfaces, options.contact_snap, keep_last=k == len(legs) - 1)
             search.trajectory.extend(poses)
             if not _check_contacts(search, length, goal=final_cost and k == len(legs) - 1):
-                status, message = _leg_verdict(search, k, length)
+                status, message = leg_verdict(search.last_status, k, length)
                 break
+        if status == "solved" and final_cost:
+            status, message = _whole_plan_cost(search)
     except _OutOfTime:
         status, message = "timeout", f"time limit of {options.time_limit:g} s reached"
     stats = _search_stats(search, time.perf_counter() - start)
     return plan_from_trajectory(scenario, search.trajectory, status, message, stats, ())
 
 
-def _leg_verdict(search: _Search, k: int, length: int) -> tuple[str, str]:
-    """infeasible when the leg's last contact call proved it so, else exhausted."""
-    leg = f"leg {k} (steps {length}..)"
-    if search.last_status == "infeasible":
-        return "infeasible", (f"{leg} has no contacts: the contact optimisation proved it "
-                              "infeasible, given the contacts fixed before it")
-    return "exhausted", (f"{leg}: no contacts found, none proven impossible (the contact "
-                         f"optimisation ended {search.last_status or 'without a solution'})")
+def _whole_plan_cost(search: _Search) -> tuple[str, str]:
+    """The final cost over every step of the solved plan (``plan_cost``): solved, or
+    timeout if the clock ends it (it never decides what is kept)."""
+    if not search.options.plan_cost:
+        return "solved", ""
+    whole = optimise_plan_cost(search.scenario, search.trajectory, search.options,
+                               search.deadline)
+    search.cto_calls += 1
+    search.cto_build += whole.result.build_time
+    search.cto_solve += whole.result.solve_time
+    if whole.result.status == "time_limit":
+        return "timeout", (f"time limit of {search.options.time_limit:g} s reached in the "
+                           "final cost over the whole plan")
+    search.whole = whole
+    return "solved", ""
 
 
 def _run(search: _Search) -> tuple[str, str, tuple[int, ...]]:
@@ -280,19 +292,10 @@ def _try_edge(search: _Search, i: int, j: int, goal: bool) -> bool:
     return False
 
 
-def regrasp_steps(scenario: Scenario, options: PlannerOptions) -> int:
-    """Rest steps before a motion on odd tries: ``dwell_steps``, or with a finger speed
-    limit (issue #15) enough steps for a finger to cross the object, 2 R at the speed's
-    inscribed-polygon reach per step (R: the object's radius about its centre of mass)."""
-    per_step = scenario.fingers.limits.step_reach(options.dt)
-    if per_step is None:
-        return options.dwell_steps
-    return max(options.dwell_steps, math.ceil(2 * scenario.object.radius / per_step))
-
-
 def _check_contacts(search: _Search, length: int, goal: bool) -> bool:
     """CTO over the new knots (and, incrementally, a window of recent steps), in chunks."""
     o = search.options
+    goal = goal and not o.plan_cost  # else the whole plan's cost follows the search
     total = len(search.trajectory)
     first = max(0, length - o.window)
     if not o.incremental:
@@ -335,7 +338,7 @@ def _solve_range(search: _Search, first: int, stop: int, cost: bool) -> bool:
     search.cto_solve += result.solve_time
     if result.status == "time_limit":  # the clock ends the whole search, never one motion
         raise _OutOfTime
-    if result.status == "feasible" and not _exact_enough(search, result):
+    if result.status == "feasible" and not exact_enough(search.scenario, o, result):
         if cost:  # the cost polish failed: settle for an exact feasible solution
             log.debug("final cost solve not exact; solving for feasibility instead")
             return _solve_range(search, first, stop, cost=False)
@@ -357,14 +360,6 @@ def _torque_scale(search: _Search) -> float:
     """m g R (N m), R the largest com-to-vertex distance: the torques' unit."""
     shape = search.scenario.object
     return shape.mass * GRAVITY * shape.radius
-
-
-def _exact_enough(search: _Search, result: CtoResult) -> bool:
-    """A window is kept only if its exact torque residual is at most ``torque_tolerance``
-    (1e-6) of m g R: the standard, polished or not (an envelope solution can happen to
-    be exact; one that is not is rejected, never kept approximately)."""
-    residual = result.torque_residual if result.torque_residual is not None else float("inf")
-    return residual <= search.options.torque_tolerance * _torque_scale(search)
 
 
 def _count_window(search: _Search, result: CtoResult) -> None:
@@ -393,7 +388,8 @@ def _search_stats(search: _Search, elapsed: float,
         cto_solve_time_s=search.cto_solve, motion_time_s=search.motion_time,
         edges_tried=search.edges_tried, samples_tried=search.samples_tried,
         rejections=dict(search.failures), incremental=search.options.incremental,
-        final_cto=None if search.final is None else _final_cto(search.final),
+        final_cto=search.whole.final_cto() if search.whole is not None
+        else None if search.final is None else _final_cto(search.final),
         windows_kept=search.windows_kept, windows_polished=search.windows_polished,
         worst_torque_residual=search.worst_torque)
     screen = search.screen.stats() if search.roadmap is not None else None  # no sampling

@@ -39,3 +39,15 @@ def _level(failures: Counter[str]) -> str:
     if ranked and ranked[0][0] == "collision":
         return "motion level (collisions rejected most sampled motions)"
     return "contact level (the contact optimisation rejected most sampled motions)"
+
+
+def leg_verdict(last_status: str, k: int, length: int) -> tuple[str, str]:
+    """The status and message of a given motion (``plan_contacts``) whose leg ``k``,
+    from step ``length``, got no contacts: infeasible when its last contact call
+    (ended ``last_status``) proved it so, else exhausted."""
+    leg = f"leg {k} (steps {length}..)"
+    if last_status == "infeasible":
+        return "infeasible", (f"{leg} has no contacts: the contact optimisation proved it "
+                              "infeasible, given the contacts fixed before it")
+    return "exhausted", (f"{leg}: no contacts found, none proven impossible (the contact "
+                         f"optimisation ended {last_status or 'without a solution'})")
