@@ -53,6 +53,7 @@ def _tries(current: tuple[float, float, float], there: Region = TURNED,
     scenario = square_scenario(environment)
     if goal is not None:
         scenario = dataclasses.replace(scenario, goal=goal)
+    options = {"land_samples": False, **options}  # the landing tries: test_landing.py
     edge = Edge(scenario, PlannerOptions().with_overrides(**options), free_space(environment),
                 HERE, HERE if goal is not None else there, goal is not None)
     return EdgeTries(edge, current, np.random.default_rng(seed))

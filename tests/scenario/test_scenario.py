@@ -140,6 +140,8 @@ def test_planner_block_maps_to_options_in_radians():
     assert (options.dt, options.seed, options.time_limit) == (0.05, 7, 30.0)
     assert options.screen_knots  # on unless the file switches it off (issue #17)
     assert not parse_scenario(text + "  screen_knots: false\n", "p.yaml").planner.screen_knots
+    assert options.land_samples  # the landing tries too (issue #17)
+    assert not parse_scenario(text + "  land_samples: false\n", "p.yaml").planner.land_samples
 
 
 def test_obstacles_inside_the_boundary_are_kept_counter_clockwise():

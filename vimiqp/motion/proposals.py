@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from shapely.geometry import Point
 from shapely.geometry.base import BaseGeometry
+from shapely.ops import nearest_points
 
 from vimiqp.geometry.surfaces import settle_poses, world_surfaces
 from vimiqp.motion.sampling import (
@@ -29,9 +30,11 @@ from vimiqp.motion.sampling import (
     build_motion,
     contact_vertices,
     first_collision,
+    lowered,
     pivot_motion,
     sample_target,
     sample_via,
+    supported,
     vertex_supports,
 )
 from vimiqp.options import MAX_TIME_SCALE, PlannerOptions
@@ -123,6 +126,8 @@ def propose(edge: Edge, kind: str, attempt: int, current: Pose3, rng: np.random.
     None if it would collide."""
     if kind == "pivot":
         return _pivot(edge, current)
+    if kind == "land":
+        return _land(edge, current)
     if kind.startswith("support"):
         return _support_pivot(edge, current, rank=int(kind[-1]))
     return _sample(edge, current, 0 if kind == "straight" else attempt, rng)
@@ -149,15 +154,21 @@ def settled(edge: Edge, current: Pose3, motion: Motion | None) -> Motion | None:
 
 
 def _try_order(edge: Edge, current: Pose3) -> tuple[str, ...]:
-    """The deterministic tries, in pairs; random ones follow."""
+    """The deterministic tries, in pairs; random ones follow. An object in the sagittal
+    plane that rests on nothing below it also tries to land (``_land``): first on a turn,
+    after the straight line otherwise."""
     if not edge.options.pivot_samples:
         return ("straight",)
-    turning = abs(_theta(edge) - current[2]) > 1e-9 and edge.scenario.plane == "sagittal"
+    sagittal = edge.scenario.plane == "sagittal"
+    turning = abs(_theta(edge) - current[2]) > 1e-9 and sagittal
     airborne = turning and not contact_vertices(edge.free, edge.scenario.object, current,
                                                 edge.options.contact_snap)
-    if airborne:
-        return _AIRBORNE_TRIES
-    return _EVERY_TRY if edge.options.every_proposal else _TRIES
+    order = _AIRBORNE_TRIES if airborne else \
+        _EVERY_TRY if edge.options.every_proposal else _TRIES
+    if not (edge.options.land_samples and sagittal) or \
+            supported(edge.free, edge.scenario.object, current, edge.options.contact_snap):
+        return order
+    return ("land", *order) if turning else (order[0], "land", *order[1:])
 
 
 def _theta(edge: Edge) -> float:
@@ -195,6 +206,65 @@ def _support_pivot(edge: Edge, current: Pose3, rank: int) -> Motion | None:
             return Motion(poses, support, turn.target, "pivot")
         found += 1
     return None
+
+
+def _land(edge: Edge, current: Pose3) -> Motion | None:
+    """Set the object down, then move it resting on the environment (issue #17): lower it
+    straight down onto what is below it, then pivot about a vertex it now rests on into
+    the next slice (lowest vertex first; on to the goal on a goal edge), or, without a
+    turn, slide it along the support to the goal or to the next region's nearest point,
+    itself lowered onto the support. Held in the air, two point fingers carry the whole
+    weight by friction (with mu = 0.1 a squeeze of five times the weight) and cannot
+    regrasp; resting, the environment carries it and its friction helps, as in the
+    paper's pivots and pushes (Sec. V). None if no such motion is collision-free."""
+    scenario, o = edge.scenario, edge.options
+    drop = lowered(edge.free, scenario.object, current)
+    if drop is None:
+        return None
+    down = build_motion(edge.free, scenario.object, current, current, drop, "straight", o)
+    if down is None:
+        return None
+    if abs(_theta(edge) - current[2]) > 1e-9:
+        rest = _pivot_lowest_first(edge, drop)
+    else:
+        rest = _slide(edge, drop)
+    if rest is None:
+        return None
+    return Motion(np.vstack([down.poses, rest.poses]), drop, rest.target, "pivot")
+
+
+def _pivot_lowest_first(edge: Edge, start: Pose3) -> Motion | None:
+    """``_turn_about`` each vertex touching at ``start``, lowest first (the support)."""
+    vertices = contact_vertices(edge.free, edge.scenario.object, start, edge.options.contact_snap)
+    for vertex in sorted(vertices, key=lambda v: float(v[1])):
+        motion = _turn_about(edge, start, vertex)
+        if motion is not None:
+            return motion
+    return None
+
+
+def _slide(edge: Edge, start: Pose3) -> Motion | None:
+    """Straight along the support from ``start`` to the goal, or to the point of the
+    regions' overlap nearest ``start``, lowered onto the support, which must lie in the
+    next region."""
+    scenario, o = edge.scenario, edge.options
+    target = scenario.goal.as_tuple() if edge.goal else _lowered_target(edge, start)
+    if target is None:
+        return None
+    if max(abs(np.subtract(target, start))) <= 1e-9:  # landed in place: nothing to slide
+        return Motion(np.empty((0, 3)), start, start, "straight")
+    return build_motion(edge.free, scenario.object, start, start, target, "straight", o)
+
+
+def _lowered_target(edge: Edge, start: Pose3) -> Pose3 | None:
+    """The point of the regions' overlap nearest ``start``, lowered onto the support;
+    None unless it lies in the next region."""
+    overlap = edge.here.polygon.intersection(edge.there.polygon)
+    p = nearest_points(overlap, Point(start[0], start[1]))[0]
+    target = lowered(edge.free, edge.scenario.object, (p.x, p.y, edge.there.theta))
+    if target is None or not edge.there.polygon.buffer(1e-6).covers(Point(target[:2])):
+        return None
+    return target
 
 
 def _turn_about(edge: Edge, start: Pose3, pivot: np.ndarray) -> Motion | None:

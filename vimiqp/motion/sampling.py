@@ -33,6 +33,7 @@ SampleKind = Literal["straight", "inside", "edge", "vertex", "pivot"]
 # inside the 1e-3 m that plan-format rule 2 allows, so a plan passes `verify`.
 MOTION_TOLERANCE = 5e-4
 CHECK_STEP = 2e-3  # no object point moves more than this (m) between collision checks
+LANDING_PRECISION = 1e-7  # m: how close a lowered object comes to what it lands on
 
 
 @dataclass(frozen=True)
@@ -142,6 +143,48 @@ def build_motion(free: BaseGeometry, shape: ObjectShape, current: Pose3, via: Po
     if first_collision(free, shape, current, poses) is not None:
         return None
     return Motion(poses, via, target, kind)
+
+
+def lowered(free: BaseGeometry, shape: ObjectShape, pose: Pose3) -> Pose3 | None:
+    """``pose`` moved straight down (-y, gravity in the sagittal plane) until the object
+    touches what is below it (to within ``LANDING_PRECISION``); None when nothing is
+    below (the object would fall out of the world). A pose that already rests comes back
+    (almost) unchanged. The fall is walked in ``CHECK_STEP`` steps, so the object cannot
+    pass through a thin ledge, then bisected; ``settled`` then closes the last gap."""
+    start = penetration_depth(free, object_polygon(shape, pose))
+
+    def clear(drop: float) -> bool:
+        return not _sinks(free, shape, pose, drop, start)
+
+    depth = pose[1] - float(free.bounds[1]) + shape.radius + math.hypot(*shape.com)
+    low, high = 0.0, None
+    for k in range(1, math.ceil(depth / CHECK_STEP) + 1):
+        if not clear(k * CHECK_STEP):
+            high = k * CHECK_STEP
+            break
+        low = k * CHECK_STEP
+    if high is None:
+        return None
+    while high - low > LANDING_PRECISION:
+        mid = (low + high) / 2
+        low, high = (mid, high) if clear(mid) else (low, mid)
+    return (pose[0], pose[1] - low, pose[2])
+
+
+def supported(free: BaseGeometry, shape: ObjectShape, pose: Pose3, tolerance: float) -> bool:
+    """Whether the object rests on something below it: lowering it by ``tolerance`` (m)
+    would sink it into the environment. A pose touching only a wall beside or above it
+    is not supported: there the fingers carry its whole weight."""
+    return _sinks(free, shape, pose, tolerance,
+                  penetration_depth(free, object_polygon(shape, pose)))
+
+
+def _sinks(free: BaseGeometry, shape: ObjectShape, pose: Pose3, drop: float, start: float
+           ) -> bool:
+    """Whether ``pose`` lowered by ``drop`` (m) reaches deeper into the environment than
+    ``start`` (its depth where it is; a settled pose may already sink a little)."""
+    below = (pose[0], pose[1] - drop, pose[2])
+    return penetration_depth(free, object_polygon(shape, below)) > start + LANDING_PRECISION
 
 
 def contact_vertices(free: BaseGeometry, shape: ObjectShape, pose: Pose3,
