@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 import pytest
-from shapely.geometry import Point, box
+from shapely.geometry import Point, Polygon, box
 
 from tests.scenes import BOX, square_scenario
 from vimiqp.geometry.collision import free_space, object_polygon, penetration_depth
@@ -167,3 +167,38 @@ def test_landing_that_would_leave_the_next_region_is_not_proposed() -> None:
     floating = _region(0.0, -0.9, 0.4, -0.2, 0.9, 1)
     assert _tries((0.3, 0.6, 0.0), floating).motion(2) is None
     assert _tries(IN_AIR, floating).motion(2) is None
+
+
+# --- from a rest, to a rest ---
+
+# A current region whose bottom is cut by a slant beyond x = 0.2 (a convex piece of C-free
+# whose lower edge is not the floor), and a next region at the same angle that reaches down
+# to the floor: the overlap's nearest point (0.3, 0.2) is 0.1 m in the air above the floor.
+SLANTED = Region(0, 0, 0.0, Polygon([(-0.9, 0.1), (0.2, 0.1), (0.6, 0.5), (0.6, 0.9),
+                                     (-0.9, 0.9)]), (0.0, 0.5))
+BELOW = _region(0.0, 0.3, 0.1, 0.85, 0.85, 1)
+
+
+def _from_rest(there: Region) -> EdgeTries:
+    edge = Edge(square_scenario(), PlannerOptions(), free_space(BOX), SLANTED, there, False)
+    return EdgeTries(edge, ON_FLOOR, np.random.default_rng(0))
+
+
+def test_a_move_from_a_rest_first_tries_to_end_resting() -> None:
+    """ground: the straight line's target (0.3, 0.2) lowered onto the floor; the whole
+    motion stays on the floor and ends in the next region."""
+    tries = _from_rest(BELOW)
+    assert tries.kinds[:2] == ("ground", "straight")
+    motion = tries.motion(0)
+    assert motion is not None and tries.motion(2) is not None
+    assert tries.motion(2).target == pytest.approx((0.3, 0.2, 0.0))  # type: ignore[union-attr]
+    assert motion.target == pytest.approx((0.3, 0.1, 0.0), abs=1e-9)
+    assert np.allclose(motion.poses[:, 1], 0.1, atol=1e-9)
+    assert BELOW.polygon.buffer(1e-9).covers(Point(motion.target[:2]))
+
+
+def test_no_ground_try_where_the_straight_line_already_ends_resting() -> None:
+    """Into RIGHT-of-the-floor at x >= 0.25 without the slant: its nearest point rests."""
+    edge = Edge(square_scenario(), PlannerOptions(), free_space(BOX), HERE,
+                _region(0.0, 0.25, 0.1, 0.85, 0.85, 1), False)
+    assert "ground" not in EdgeTries(edge, ON_FLOOR, np.random.default_rng(0)).kinds

@@ -21,7 +21,6 @@ from dataclasses import dataclass
 import numpy as np
 from shapely.geometry import Point
 from shapely.geometry.base import BaseGeometry
-from shapely.ops import nearest_points
 
 from vimiqp.geometry.surfaces import settle_poses, world_surfaces
 from vimiqp.motion.sampling import (
@@ -31,6 +30,7 @@ from vimiqp.motion.sampling import (
     contact_vertices,
     first_collision,
     lowered,
+    nearest_target,
     pivot_motion,
     sample_target,
     sample_via,
@@ -128,6 +128,8 @@ def propose(edge: Edge, kind: str, attempt: int, current: Pose3, rng: np.random.
         return _pivot(edge, current)
     if kind == "land":
         return _land(edge, current)
+    if kind == "ground":
+        return _ground(edge, current)
     if kind.startswith("support"):
         return _support_pivot(edge, current, rank=int(kind[-1]))
     return _sample(edge, current, 0 if kind == "straight" else attempt, rng)
@@ -165,9 +167,12 @@ def _try_order(edge: Edge, current: Pose3) -> tuple[str, ...]:
                                                 edge.options.contact_snap)
     order = _AIRBORNE_TRIES if airborne else \
         _EVERY_TRY if edge.options.every_proposal else _TRIES
-    if not (edge.options.land_samples and sagittal) or \
-            supported(edge.free, edge.scenario.object, current, edge.options.contact_snap):
+    if not (edge.options.land_samples and sagittal):
         return order
+    if supported(edge.free, edge.scenario.object, current, edge.options.contact_snap):
+        # a motion from a rest into the air, accepted, can leave the object where it cannot
+        # be set down again (block-pivot seed 1): first try to end resting too
+        return ("ground", *order) if _grounded_target(edge, current) is not None else order
     return ("land", *order) if turning else (order[0], "land", *order[1:])
 
 
@@ -233,6 +238,29 @@ def _land(edge: Edge, current: Pose3) -> Motion | None:
     return Motion(np.vstack([down.poses, rest.poses]), drop, rest.target, "pivot")
 
 
+def _ground(edge: Edge, current: Pose3) -> Motion | None:
+    """From a pose that rests on the environment, the straight line to the next region's
+    nearest point lowered onto the support, when that point is more than ``contact_snap``
+    in the air and its lowered pose lies in the next region: the motion then ends resting
+    as it began, where the straight line would leave it held in the air. None otherwise
+    (then it would be the straight line) or if it would collide; goal edges keep the goal."""
+    target = _grounded_target(edge, current)
+    if target is None:
+        return None
+    return build_motion(edge.free, edge.scenario.object, current, current, target,
+                        "straight", edge.options)
+
+
+def _grounded_target(edge: Edge, current: Pose3) -> Pose3 | None:
+    """``_ground``'s target, or None when it has none (see there)."""
+    if edge.goal:
+        return None
+    target = _lowered_target(edge, current)
+    if target is None or _nearest_target(edge, current)[1] - target[1] <= edge.options.contact_snap:
+        return None
+    return target
+
+
 def _pivot_lowest_first(edge: Edge, start: Pose3) -> Motion | None:
     """``_turn_about`` each vertex touching at ``start``, lowest first (the support)."""
     vertices = contact_vertices(edge.free, edge.scenario.object, start, edge.options.contact_snap)
@@ -256,12 +284,16 @@ def _slide(edge: Edge, start: Pose3) -> Motion | None:
     return build_motion(edge.free, scenario.object, start, start, target, "straight", o)
 
 
+def _nearest_target(edge: Edge, start: Pose3) -> Pose3:
+    """The straight try's target: the point of the regions' overlap nearest ``start``."""
+    overlap = edge.here.polygon.intersection(edge.there.polygon)
+    return nearest_target(overlap, start, edge.there.theta)
+
+
 def _lowered_target(edge: Edge, start: Pose3) -> Pose3 | None:
     """The point of the regions' overlap nearest ``start``, lowered onto the support;
     None unless it lies in the next region."""
-    overlap = edge.here.polygon.intersection(edge.there.polygon)
-    p = nearest_points(overlap, Point(start[0], start[1]))[0]
-    target = lowered(edge.free, edge.scenario.object, (p.x, p.y, edge.there.theta))
+    target = lowered(edge.free, edge.scenario.object, _nearest_target(edge, start))
     if target is None or not edge.there.polygon.buffer(1e-6).covers(Point(target[:2])):
         return None
     return target

@@ -50,14 +50,19 @@ def sample_target(overlap: BaseGeometry, current: Pose3, theta: float, attempt: 
                   rng: np.random.Generator) -> Pose3:
     """The end pose of a motion into the next region: on the first try the point of the
     regions' overlap closest to the current position, later a uniform random point."""
-    here = Point(current[0], current[1])
-    if attempt == 0 or overlap.area < 1e-12:
-        if attempt == 0:
-            p = nearest_points(overlap, here)[0]
-        else:
-            p = overlap.interpolate(rng.uniform(0, overlap.length))
+    if attempt == 0:
+        return nearest_target(overlap, current, theta)
+    if overlap.area < 1e-12:
+        p = overlap.interpolate(rng.uniform(0, overlap.length))
         return (p.x, p.y, theta)
     return (*_uniform_in(overlap, rng), theta)
+
+
+def nearest_target(overlap: BaseGeometry, current: Pose3, theta: float) -> Pose3:
+    """The point of the regions' overlap closest to the current position, at ``theta``:
+    the target of the straight line (the first try)."""
+    p = nearest_points(overlap, Point(current[0], current[1]))[0]
+    return (p.x, p.y, theta)
 
 
 def sample_via(region: Polygon, current: Pose3, target: Pose3, attempt: int,
