@@ -202,3 +202,18 @@ def test_no_ground_try_where_the_straight_line_already_ends_resting() -> None:
     edge = Edge(square_scenario(), PlannerOptions(), free_space(BOX), HERE,
                 _region(0.0, 0.25, 0.1, 0.85, 0.85, 1), False)
     assert "ground" not in EdgeTries(edge, ON_FLOOR, np.random.default_rng(0)).kinds
+
+
+def test_a_turn_from_a_rest_pivots_on_the_floor_then_slides_to_the_rest_below_the_target(
+        ) -> None:
+    """Into a 45-degree region: the straight line would sink a corner; ground turns about
+    the bottom-left vertex, then slides on that corner to (0.3, 0.1414), every knot on the
+    floor and collision-free."""
+    tilted = _region(TURN, 0.3, HALF_DIAGONAL, 0.85, 0.85, 1)
+    tries = _from_rest(tilted)
+    assert tries.kinds[0] == "ground"
+    motion = tries.motion(0)
+    assert motion is not None
+    assert motion.target == pytest.approx((0.3, HALF_DIAGONAL, TURN), abs=1e-9)
+    assert first_collision(free_space(BOX), SHAPE, ON_FLOOR, motion.poses) is None
+    assert np.all(np.abs([_bottom(p) for p in motion.poses]) <= 1e-9)

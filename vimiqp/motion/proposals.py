@@ -239,16 +239,30 @@ def _land(edge: Edge, current: Pose3) -> Motion | None:
 
 
 def _ground(edge: Edge, current: Pose3) -> Motion | None:
-    """From a pose that rests on the environment, the straight line to the next region's
-    nearest point lowered onto the support, when that point is more than ``contact_snap``
-    in the air and its lowered pose lies in the next region: the motion then ends resting
-    as it began, where the straight line would leave it held in the air. None otherwise
-    (then it would be the straight line) or if it would collide; goal edges keep the goal."""
+    """From a pose that rests on the environment, to the next region's nearest point
+    lowered onto the support, when that point is more than ``contact_snap`` in the air and
+    its lowered pose lies in the next region: the motion then ends resting as it began,
+    where the straight line would leave the object held in the air. Without a turn, the
+    straight line; with one (a straight line in (x, y, theta) would sink a turning
+    object's corner), a pivot about a vertex it rests on, lowest first, then a slide along
+    the support. None otherwise (then it would be the straight line) or if it would
+    collide; goal edges keep the goal."""
+    shape, o = edge.scenario.object, edge.options
     target = _grounded_target(edge, current)
     if target is None:
         return None
-    return build_motion(edge.free, edge.scenario.object, current, current, target,
-                        "straight", edge.options)
+    if abs(target[2] - current[2]) <= 1e-9:
+        return build_motion(edge.free, shape, current, current, target, "straight", o)
+    for vertex in _lowest_first(edge, current):
+        turn = pivot_motion(edge.free, shape, current, vertex, target[2], o)
+        if turn is None:
+            continue
+        if max(abs(np.subtract(target, turn.target))) <= 1e-9:
+            return turn
+        slide = build_motion(edge.free, shape, turn.target, turn.target, target, "straight", o)
+        if slide is not None:
+            return Motion(np.vstack([turn.poses, slide.poses]), turn.target, target, "pivot")
+    return None
 
 
 def _grounded_target(edge: Edge, current: Pose3) -> Pose3 | None:
@@ -263,12 +277,18 @@ def _grounded_target(edge: Edge, current: Pose3) -> Pose3 | None:
 
 def _pivot_lowest_first(edge: Edge, start: Pose3) -> Motion | None:
     """``_turn_about`` each vertex touching at ``start``, lowest first (the support)."""
-    vertices = contact_vertices(edge.free, edge.scenario.object, start, edge.options.contact_snap)
-    for vertex in sorted(vertices, key=lambda v: float(v[1])):
+    for vertex in _lowest_first(edge, start):
         motion = _turn_about(edge, start, vertex)
         if motion is not None:
             return motion
     return None
+
+
+def _lowest_first(edge: Edge, pose: Pose3) -> list[np.ndarray]:
+    """The object's vertices touching the environment at ``pose``, lowest first: under
+    gravity (-y) the ones it rests on come before those touching a wall or the ceiling."""
+    vertices = contact_vertices(edge.free, edge.scenario.object, pose, edge.options.contact_snap)
+    return sorted(vertices, key=lambda v: float(v[1]))
 
 
 def _slide(edge: Edge, start: Pose3) -> Motion | None:
