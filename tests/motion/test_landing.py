@@ -179,8 +179,9 @@ SLANTED = Region(0, 0, 0.0, Polygon([(-0.9, 0.1), (0.2, 0.1), (0.6, 0.5), (0.6, 
 BELOW = _region(0.0, 0.3, 0.1, 0.85, 0.85, 1)
 
 
-def _from_rest(there: Region) -> EdgeTries:
-    edge = Edge(square_scenario(), PlannerOptions(), free_space(BOX), SLANTED, there, False)
+def _from_rest(there: Region, ground: bool = True) -> EdgeTries:
+    options = PlannerOptions(ground_samples=ground)
+    edge = Edge(square_scenario(), options, free_space(BOX), SLANTED, there, False)
     return EdgeTries(edge, ON_FLOOR, np.random.default_rng(0))
 
 
@@ -197,9 +198,13 @@ def test_a_move_from_a_rest_first_tries_to_end_resting() -> None:
     assert BELOW.polygon.buffer(1e-9).covers(Point(motion.target[:2]))
 
 
+def test_ground_tries_are_off_by_default() -> None:
+    assert _from_rest(BELOW, ground=False).kinds[:2] == ("straight", "pivot")
+
+
 def test_no_ground_try_where_the_straight_line_already_ends_resting() -> None:
     """Into RIGHT-of-the-floor at x >= 0.25 without the slant: its nearest point rests."""
-    edge = Edge(square_scenario(), PlannerOptions(), free_space(BOX), HERE,
+    edge = Edge(square_scenario(), PlannerOptions(ground_samples=True), free_space(BOX), HERE,
                 _region(0.0, 0.25, 0.1, 0.85, 0.85, 1), False)
     assert "ground" not in EdgeTries(edge, ON_FLOOR, np.random.default_rng(0)).kinds
 

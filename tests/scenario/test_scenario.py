@@ -142,6 +142,8 @@ def test_planner_block_maps_to_options_in_radians():
     assert not parse_scenario(text + "  screen_knots: false\n", "p.yaml").planner.screen_knots
     assert options.land_samples  # the landing tries too (issue #17)
     assert not parse_scenario(text + "  land_samples: false\n", "p.yaml").planner.land_samples
+    assert not options.ground_samples  # measured off (issue #17)
+    assert parse_scenario(text + "  ground_samples: true\n", "p.yaml").planner.ground_samples
 
 
 def test_obstacles_inside_the_boundary_are_kept_counter_clockwise():

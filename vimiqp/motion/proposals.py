@@ -175,8 +175,10 @@ def _try_order(edge: Edge, current: Pose3) -> tuple[str, ...]:
         return order
     if supported(edge.free, edge.scenario.object, current, edge.options.contact_snap):
         # a motion from a rest into the air, accepted, can leave the object where it cannot
-        # be set down again (block-pivot seed 1): first try to end resting too
-        return ("ground", *order) if _grounded_target(edge, current) is not None else order
+        # be set down again (pull-hole-01): first try to end resting too; off by default,
+        # since it led the sagittal unpeg off the paper's path (docs/performance.md)
+        grounded = edge.options.ground_samples and _grounded_target(edge, current) is not None
+        return ("ground", *order) if grounded else order
     return ("land", *order) if turning else (order[0], "land", *order[1:])
 
 

@@ -63,7 +63,7 @@ FRICTION_KEYS = ("finger", "environment", "ground", "ground_support")
 GROUND_SUPPORTS = ("area", "vertices")
 FINGER_KEYS = ("count", "max_force", *LIMIT_KEYS)
 PLANNER_KEYS = ("slices", "slice_range", "dt", "max_samples", "mccormick_segments", "seed",
-                "time_limit", "screen_knots", "land_samples")
+                "time_limit", "screen_knots", "land_samples", "ground_samples")
 
 
 def parse_scenario(text: str, source: str) -> Scenario:
@@ -179,6 +179,7 @@ def _planner(block: Block, defaults: PlannerOptions) -> PlannerOptions:
                                 hi=MAX_TIME_LIMIT),
         screen_knots=block.flag("screen_knots", defaults.screen_knots),
         land_samples=block.flag("land_samples", defaults.land_samples),
+        ground_samples=block.flag("ground_samples", defaults.ground_samples),
     )
     try:
         return defaults.with_overrides(**values)
