@@ -104,15 +104,15 @@ def test_supported_means_resting_on_something_below() -> None:
 # --- the try order ---
 
 
-def test_a_turn_in_the_air_tries_to_land_first() -> None:
+def test_a_turn_in_the_air_tries_to_land_before_the_random_motions() -> None:
     kinds = [_tries(IN_AIR, TURNED).kind(a) for a in range(12)]
-    assert kinds == ["land", "land", "support0", "support0", "support1", "support1",
-                     "straight", "straight", "pivot", "pivot", "random", "random"]
+    assert kinds == ["support0", "support0", "support1", "support1", "straight", "straight",
+                     "pivot", "pivot", "land", "land", "random", "random"]
 
 
-def test_a_move_in_the_air_without_a_turn_lands_after_the_straight_line() -> None:
+def test_a_move_in_the_air_without_a_turn_lands_before_the_random_motions() -> None:
     kinds = [_tries(IN_AIR, LEFT).kind(a) for a in range(8)]
-    assert kinds == ["straight", "straight", "land", "land", "pivot", "pivot",
+    assert kinds == ["straight", "straight", "pivot", "pivot", "land", "land",
                      "random", "random"]
 
 
@@ -130,8 +130,8 @@ def test_landing_then_pivot_keeps_a_corner_on_the_floor() -> None:
     """Down to the floor at the same x and angle, then a turn about the bottom-left
     vertex, which stays on the floor; every knot collision-free; ends in the next region."""
     tries = _tries(IN_AIR, TURNED)
-    motion = tries.motion(0)
-    assert motion is not None and tries.motion(1) is motion
+    motion = tries.motion(8)
+    assert motion is not None and tries.motion(9) is motion
     assert first_collision(free_space(BOX), SHAPE, IN_AIR, motion.poses) is None
     down = motion.poses[np.abs(motion.poses[:, 2]) <= 1e-12]
     assert np.allclose(down[:, 0], IN_AIR[0]) and np.all(np.diff(down[:, 1]) < 0)
@@ -149,8 +149,8 @@ def test_landing_on_a_goal_edge_sets_down_and_slides_to_the_goal() -> None:
     the goal exactly, every knot after the landing touching the floor within the snap."""
     goal = Pose(0.4, 0.1, 0.0)
     tries = _tries(IN_AIR, HERE, goal=goal)
-    assert tries.kinds[:2] == ("straight", "land")
-    motion = tries.motion(2)
+    assert tries.kinds[:3] == ("straight", "pivot", "land")
+    motion = tries.motion(4)
     assert motion is not None
     assert motion.poses[-1] == pytest.approx(goal.as_tuple(), abs=1e-12)
     landed = int(np.argmax(motion.poses[:, 1] <= 0.1 + SNAP))
@@ -161,12 +161,12 @@ def test_landing_on_a_goal_edge_sets_down_and_slides_to_the_goal() -> None:
 def test_landing_that_would_leave_the_next_region_is_not_proposed() -> None:
     """From the right, into LEFT: down to the floor, then along it to the nearest point
     of LEFT; a region that ends above the floor gets no landing motion."""
-    motion = _tries((0.3, 0.6, 0.0), LEFT).motion(2)
+    motion = _tries((0.3, 0.6, 0.0), LEFT).motion(4)
     assert motion is not None and motion.target == pytest.approx((-0.2, 0.1, 0.0), abs=1e-9)
     assert np.all(motion.poses[:, 0] >= -0.2 - 1e-12)
     floating = _region(0.0, -0.9, 0.4, -0.2, 0.9, 1)
-    assert _tries((0.3, 0.6, 0.0), floating).motion(2) is None
-    assert _tries(IN_AIR, floating).motion(2) is None
+    assert _tries((0.3, 0.6, 0.0), floating).motion(4) is None
+    assert _tries(IN_AIR, floating).motion(4) is None
 
 
 # --- from a rest, to a rest ---

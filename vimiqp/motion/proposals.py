@@ -161,8 +161,8 @@ def settled(edge: Edge, current: Pose3, motion: Motion | None) -> Motion | None:
 
 def _try_order(edge: Edge, current: Pose3) -> tuple[str, ...]:
     """The deterministic tries, in pairs; random ones follow. An object in the sagittal
-    plane that rests on nothing below it also tries to land (``_land``): first on a turn,
-    after the straight line otherwise."""
+    plane that rests on nothing below it also tries to land (``_land``), after the other
+    deterministic tries."""
     if not edge.options.pivot_samples:
         return ("straight",)
     sagittal = edge.scenario.plane == "sagittal"
@@ -179,7 +179,9 @@ def _try_order(edge: Edge, current: Pose3) -> tuple[str, ...]:
         # since it led the sagittal unpeg off the paper's path (docs/performance.md)
         grounded = edge.options.ground_samples and _grounded_target(edge, current) is not None
         return ("ground", *order) if grounded else order
-    return ("land", *order) if turning else (order[0], "land", *order[1:])
+    # after the deterministic tries, before the random ones (nearly all of which go through
+    # the air): first, it undid the peg's deliberate lift (docs/performance.md)
+    return (*order, "land")
 
 
 def _theta(edge: Edge) -> float:
