@@ -7,12 +7,12 @@ pose. An edge that turns an object touching nothing (sagittal plane) first tries
 supported pivots (0-3): turning it in the air needs a grasp that carries its whole weight
 by friction, while the paper's unpeg tasks pivot "with respect to one of the vertices of
 the hole". With ``every_proposal`` (``--explore``) every other edge tries the supported
-pivots too, after the straight line and the pivot. In the sagittal plane
-(``land_samples``, issue #17) motions that rest on the environment come first: an object
-resting on nothing below it also tries to land (lowered onto the support, then pivoted or
-slid along it), and one resting on a support whose straight line would end in the air
-first tries to end resting too (ground). Every proposal is collision-checked; the
-contact optimisation decides whether it can be executed.
+pivots too, after the straight line and the pivot. In the sagittal plane (issue #17)
+an object resting on nothing below it also tries to land (``land_samples``: lowered onto
+the support, then pivoted or slid along it) after those, before the random tries; with
+``ground_samples`` (off by default, by measurement) one resting on a support whose
+straight line would end in the air first tries to end resting too. Every proposal is
+collision-checked; the contact optimisation decides whether it can be executed.
 """
 
 from __future__ import annotations
