@@ -143,6 +143,10 @@ def test_planner_block_maps_to_options_in_radians():
     assert (options.plan_cost, options.plan_cost_rounds) == (True, 0)  # issue #16
     whole = parse_scenario(text + "  plan_cost: false\n  plan_cost_rounds: 3\n", "p.yaml")
     assert (whole.planner.plan_cost, whole.planner.plan_cost_rounds) == (False, 3)
+    assert options.land_samples  # the landing tries too (issue #17)
+    assert not parse_scenario(text + "  land_samples: false\n", "p.yaml").planner.land_samples
+    assert not options.ground_samples  # measured off (issue #17)
+    assert parse_scenario(text + "  ground_samples: true\n", "p.yaml").planner.ground_samples
 
 
 def test_obstacles_inside_the_boundary_are_kept_counter_clockwise():

@@ -7,8 +7,12 @@ pose. An edge that turns an object touching nothing (sagittal plane) first tries
 supported pivots (0-3): turning it in the air needs a grasp that carries its whole weight
 by friction, while the paper's unpeg tasks pivot "with respect to one of the vertices of
 the hole". With ``every_proposal`` (``--explore``) every other edge tries the supported
-pivots too, after the straight line and the pivot. Every proposal is collision-checked;
-the contact optimisation decides whether it can be executed.
+pivots too, after the straight line and the pivot. In the sagittal plane (issue #17)
+an object resting on nothing below it also tries to land (``land_samples``: lowered onto
+the support, then pivoted or slid along it) after those, before the random tries; with
+``ground_samples`` (off by default, by measurement) one resting on a support whose
+straight line would end in the air first tries to end resting too. Every proposal is
+collision-checked; the contact optimisation decides whether it can be executed.
 """
 
 from __future__ import annotations
@@ -29,9 +33,12 @@ from vimiqp.motion.sampling import (
     build_motion,
     contact_vertices,
     first_collision,
+    lowered,
+    nearest_target,
     pivot_motion,
     sample_target,
     sample_via,
+    supported,
     vertex_supports,
 )
 from vimiqp.options import MAX_TIME_SCALE, PlannerOptions
@@ -134,6 +141,10 @@ def propose(edge: Edge, kind: str, attempt: int, current: Pose3, rng: np.random.
     None if it would collide."""
     if kind == "pivot":
         return _pivot(edge, current)
+    if kind == "land":
+        return _land(edge, current)
+    if kind == "ground":
+        return _ground(edge, current)
     if kind.startswith("support"):
         return _support_pivot(edge, current, rank=int(kind[-1]))
     return _sample(edge, current, 0 if kind == "straight" else attempt, rng)
@@ -160,15 +171,28 @@ def settled(edge: Edge, current: Pose3, motion: Motion | None) -> Motion | None:
 
 
 def _try_order(edge: Edge, current: Pose3) -> tuple[str, ...]:
-    """The deterministic tries, in pairs; random ones follow."""
+    """The deterministic tries, in pairs; random ones follow. An object in the sagittal
+    plane that rests on nothing below it also tries to land (``_land``), after the other
+    deterministic tries."""
     if not edge.options.pivot_samples:
         return ("straight",)
-    turning = abs(_theta(edge) - current[2]) > 1e-9 and edge.scenario.plane == "sagittal"
+    sagittal = edge.scenario.plane == "sagittal"
+    turning = abs(_theta(edge) - current[2]) > 1e-9 and sagittal
     airborne = turning and not contact_vertices(edge.free, edge.scenario.object, current,
                                                 edge.options.contact_snap)
-    if airborne:
-        return _AIRBORNE_TRIES
-    return _EVERY_TRY if edge.options.every_proposal else _TRIES
+    order = _AIRBORNE_TRIES if airborne else \
+        _EVERY_TRY if edge.options.every_proposal else _TRIES
+    if not (edge.options.land_samples and sagittal):
+        return order
+    if supported(edge.free, edge.scenario.object, current, edge.options.contact_snap):
+        # a motion from a rest into the air, accepted, can leave the object where it cannot
+        # be set down again (pull-hole-01): first try to end resting too; off by default,
+        # since it led the sagittal unpeg off the paper's path (docs/performance.md)
+        grounded = edge.options.ground_samples and _grounded_target(edge, current) is not None
+        return ("ground", *order) if grounded else order
+    # after the deterministic tries, before the random ones (nearly all of which go through
+    # the air): first, it undid the peg's deliberate lift (docs/performance.md)
+    return (*order, "land")
 
 
 def _theta(edge: Edge) -> float:
@@ -206,6 +230,112 @@ def _support_pivot(edge: Edge, current: Pose3, rank: int) -> Motion | None:
             return Motion(poses, support, turn.target, "pivot")
         found += 1
     return None
+
+
+def _land(edge: Edge, current: Pose3) -> Motion | None:
+    """Set the object down, then move it resting on the environment (issue #17): lower it
+    straight down onto what is below it, then pivot about a vertex it now rests on into
+    the next slice (lowest vertex first; on to the goal on a goal edge), or, without a
+    turn, slide it along the support to the goal or to the next region's nearest point,
+    itself lowered onto the support. Held in the air, two point fingers carry the whole
+    weight by friction (with mu = 0.1 a squeeze of five times the weight) and cannot
+    regrasp; resting, the environment carries it and its friction helps, as in the
+    paper's pivots and pushes (Sec. V). None if no such motion is collision-free."""
+    scenario, o = edge.scenario, edge.options
+    drop = lowered(edge.free, scenario.object, current)
+    if drop is None:
+        return None
+    down = build_motion(edge.free, scenario.object, current, current, drop, "straight", o)
+    if down is None:
+        return None
+    if abs(_theta(edge) - current[2]) > 1e-9:
+        rest = _pivot_lowest_first(edge, drop)
+    else:
+        rest = _slide(edge, drop)
+    if rest is None:
+        return None
+    return Motion(np.vstack([down.poses, rest.poses]), drop, rest.target, "pivot")
+
+
+def _ground(edge: Edge, current: Pose3) -> Motion | None:
+    """From a pose that rests on the environment, to the next region's nearest point
+    lowered onto the support, when that point is more than ``contact_snap`` in the air and
+    its lowered pose lies in the next region: the motion then ends resting as it began,
+    where the straight line would leave the object held in the air. Without a turn, the
+    straight line; with one (a straight line in (x, y, theta) would sink a turning
+    object's corner), a pivot about a vertex it rests on, lowest first, then a slide along
+    the support. None otherwise (then it would be the straight line) or if it would
+    collide; goal edges keep the goal."""
+    shape, o = edge.scenario.object, edge.options
+    target = _grounded_target(edge, current)
+    if target is None:
+        return None
+    if abs(target[2] - current[2]) <= 1e-9:
+        return build_motion(edge.free, shape, current, current, target, "straight", o)
+    for vertex in _lowest_first(edge, current):
+        turn = pivot_motion(edge.free, shape, current, vertex, target[2], o)
+        if turn is None:
+            continue
+        if max(abs(np.subtract(target, turn.target))) <= 1e-9:
+            return turn
+        slide = build_motion(edge.free, shape, turn.target, turn.target, target, "straight", o)
+        if slide is not None:
+            return Motion(np.vstack([turn.poses, slide.poses]), turn.target, target, "pivot")
+    return None
+
+
+def _grounded_target(edge: Edge, current: Pose3) -> Pose3 | None:
+    """``_ground``'s target, or None when it has none (see there)."""
+    if edge.goal:
+        return None
+    target = _lowered_target(edge, current)
+    if target is None or _nearest_target(edge, current)[1] - target[1] <= edge.options.contact_snap:
+        return None
+    return target
+
+
+def _pivot_lowest_first(edge: Edge, start: Pose3) -> Motion | None:
+    """``_turn_about`` each vertex touching at ``start``, lowest first (the support)."""
+    for vertex in _lowest_first(edge, start):
+        motion = _turn_about(edge, start, vertex)
+        if motion is not None:
+            return motion
+    return None
+
+
+def _lowest_first(edge: Edge, pose: Pose3) -> list[np.ndarray]:
+    """The object's vertices touching the environment at ``pose``, lowest first: under
+    gravity (-y) the ones it rests on come before those touching a wall or the ceiling."""
+    vertices = contact_vertices(edge.free, edge.scenario.object, pose, edge.options.contact_snap)
+    return sorted(vertices, key=lambda v: float(v[1]))
+
+
+def _slide(edge: Edge, start: Pose3) -> Motion | None:
+    """Straight along the support from ``start`` to the goal, or to the point of the
+    regions' overlap nearest ``start``, lowered onto the support, which must lie in the
+    next region."""
+    scenario, o = edge.scenario, edge.options
+    target = scenario.goal.as_tuple() if edge.goal else _lowered_target(edge, start)
+    if target is None:
+        return None
+    if max(abs(np.subtract(target, start))) <= 1e-9:  # landed in place: nothing to slide
+        return Motion(np.empty((0, 3)), start, start, "straight")
+    return build_motion(edge.free, scenario.object, start, start, target, "straight", o)
+
+
+def _nearest_target(edge: Edge, start: Pose3) -> Pose3:
+    """The straight try's target: the point of the regions' overlap nearest ``start``."""
+    overlap = edge.here.polygon.intersection(edge.there.polygon)
+    return nearest_target(overlap, start, edge.there.theta)
+
+
+def _lowered_target(edge: Edge, start: Pose3) -> Pose3 | None:
+    """The point of the regions' overlap nearest ``start``, lowered onto the support;
+    None unless it lies in the next region."""
+    target = lowered(edge.free, edge.scenario.object, _nearest_target(edge, start))
+    if target is None or not edge.there.polygon.buffer(1e-6).covers(Point(target[:2])):
+        return None
+    return target
 
 
 def _turn_about(edge: Edge, start: Pose3, pivot: np.ndarray) -> Motion | None:
