@@ -19,7 +19,6 @@ from typing import Any
 
 import numpy as np
 
-from vimiqp.constants import GRAVITY
 from vimiqp.contact import CtoResult, build_problem, solve_cto
 from vimiqp.geometry.collision import free_space
 from vimiqp.geometry.surfaces import settle_poses, world_surfaces
@@ -34,7 +33,8 @@ from vimiqp.roadmap import (
     value_iteration,
 )
 from vimiqp.scenario import Scenario
-from vimiqp.search.plan_cost import PlanCost, exact_enough, optimise_plan_cost
+from vimiqp.search.exactness import exact_enough, torque_scale
+from vimiqp.search.plan_cost import PlanCost, optimise_plan_cost
 from vimiqp.search.proofs import disprove
 from vimiqp.search.screening import SCREENED_OUT, ScreenTally, screened
 from vimiqp.search.trajectory import Trajectory, plan_from_trajectory
@@ -356,17 +356,11 @@ def _solve_range(search: _Search, first: int, stop: int, cost: bool) -> bool:
     return True
 
 
-def _torque_scale(search: _Search) -> float:
-    """m g R (N m), R the largest com-to-vertex distance: the torques' unit."""
-    shape = search.scenario.object
-    return shape.mass * GRAVITY * shape.radius
-
-
 def _count_window(search: _Search, result: CtoResult) -> None:
     """The kept window's figures for the plan's stats."""
     search.windows_kept += 1
     search.windows_polished += int(result.polished)
-    residual = (result.torque_residual or 0.0) / _torque_scale(search)
+    residual = (result.torque_residual or 0.0) / torque_scale(search.scenario)
     search.worst_torque = residual if search.worst_torque is None \
         else max(search.worst_torque, residual)
 

@@ -20,13 +20,13 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from vimiqp.constants import GRAVITY
 from vimiqp.contact import ContactSolution, CtoProblem, CtoResult, build_problem, solve_cto
 from vimiqp.contact.cost import relative_gap, solution_cost
 from vimiqp.contact.problem import KnownContacts
 from vimiqp.options import PlannerOptions
 from vimiqp.planfile import FinalCto
 from vimiqp.scenario import Scenario
+from vimiqp.search.exactness import exact_enough
 from vimiqp.search.trajectory import StepContacts, Trajectory
 
 log = logging.getLogger(__name__)
@@ -82,15 +82,6 @@ def optimise_plan_cost(scenario: Scenario, trajectory: Trajectory, options: Plan
               len(problem.steps), before, objective, bound, result.status)
     return PlanCost(result, len(problem.steps), before, objective, bound,
                     relative_gap(objective, bound), improved)
-
-
-def exact_enough(scenario: Scenario, options: PlannerOptions, result: CtoResult) -> bool:
-    """Whether a contact call's exact torque residual is at most ``torque_tolerance``
-    (1e-6) of m g R (R: the largest com-to-vertex distance): the standard for any
-    contacts the plan keeps, polished or not."""
-    shape = scenario.object
-    residual = result.torque_residual if result.torque_residual is not None else float("inf")
-    return residual <= options.torque_tolerance * shape.mass * GRAVITY * shape.radius
 
 
 def _whole_plan_problem(scenario: Scenario, trajectory: Trajectory, options: PlannerOptions
