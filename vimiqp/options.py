@@ -31,7 +31,7 @@ WHOLE_RANGES: dict[str, tuple[int, int]] = {
     "mccormick_segments": (1, MAX_MCCORMICK_SEGMENTS), "seed": (0, MAX_SEED),
     "coarse_segments": (1, MAX_MCCORMICK_SEGMENTS), "polish_rounds": (0, 100),
     "grasp_candidates": (0, 1000), "grasp_min_steps": (1, 10**6), "oa_iterations": (1, 1000),
-    "plan_cost_rounds": (0, MAX_PLAN_COST_ROUNDS),
+    "plan_cost_rounds": (0, MAX_PLAN_COST_ROUNDS), "plan_cost_bound_steps": (0, 1000),
     "window": (0, 1000), "wide_window": (0, 1000), "dwell_steps": (0, 1000),
     "chunk_steps": (1, 1000), "mip_node_limit": (1, 10**9), "sweep_rounds": (0, 100),
     "screen_retimes": (0, 5)}
@@ -98,6 +98,9 @@ class PlannerOptions:
     # (each up to mip_node_limit nodes; none by default: slow, search/plan_cost.py)
     plan_cost: bool = True
     plan_cost_rounds: int = 0
+    # a proven lower bound on the whole plan's J from blocks of this many steps, their
+    # coupling dropped (0: none; off by default: 1-2 minutes a plan, contact/bound.py)
+    plan_cost_bound_steps: int = 0
     qp_by_cutting_planes: bool = False  # fixed-schedule QPs as LPs on J's cuts (convex.py)
     incremental: bool = True  # solve only a window of recent steps plus the new motion
     window: int = 2  # steps of the accepted prefix left free in incremental mode

@@ -143,6 +143,9 @@ def test_planner_block_maps_to_options_in_radians():
     assert (options.plan_cost, options.plan_cost_rounds) == (True, 0)  # issue #16
     whole = parse_scenario(text + "  plan_cost: false\n  plan_cost_rounds: 3\n", "p.yaml")
     assert (whole.planner.plan_cost, whole.planner.plan_cost_rounds) == (False, 3)
+    assert options.plan_cost_bound_steps == 0  # no block bound unless asked for
+    bounded = parse_scenario(text + "  plan_cost_bound_steps: 10\n", "p.yaml")
+    assert bounded.planner.plan_cost_bound_steps == 10
     assert options.land_samples  # the landing tries too (issue #17)
     assert not parse_scenario(text + "  land_samples: false\n", "p.yaml").planner.land_samples
     assert not options.ground_samples  # measured off (issue #17)
@@ -244,6 +247,8 @@ BAD_EDITS = [
      "planner.plan_cost", "true or false"),
     ("negative plan cost rounds", "goal:", "planner: {plan_cost_rounds: -1}\ngoal:",
      "planner.plan_cost_rounds", "at least 0"),
+    ("block bound steps a fraction", "goal:", "planner: {plan_cost_bound_steps: 2.5}\ngoal:",
+     "planner.plan_cost_bound_steps", "expected a whole number (got 2.5)"),
     ("start penetrates", "start: [0, 0.1, 0]", "start: [0, 0.09, 0]", "start",
      "penetrates the environment by 0.01 m"),
     ("goal penetrates when turned", "goal: [0.5, 0.1, 90]", "goal: [0.5, 0.1, 45]", "goal",

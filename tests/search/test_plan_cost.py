@@ -20,7 +20,7 @@ from vimiqp.contact import build_problem, solve_cto
 from vimiqp.contact.cost import solution_cost
 from vimiqp.geometry.polygons import to_world
 from vimiqp.motion.sampling import knots
-from vimiqp.planfile import Plan
+from vimiqp.planfile import Plan, read_plan, write_plan
 from vimiqp.scenario import Pose, Scenario
 from vimiqp.search.forward import plan_contacts
 from vimiqp.verify import verify_plan
@@ -107,3 +107,17 @@ def test_solution_cost_is_the_models_J_at_its_optimum() -> None:
     best = solve_cto(problem, 600.0)
     assert best.status == "feasible" and best.solution is not None and best.objective is not None
     assert solution_cost(problem, best.solution) == pytest.approx(best.objective, abs=1e-6)
+
+
+@pytest.mark.slow
+def test_a_block_bound_is_below_the_plans_J_and_recorded(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """``plan_cost_bound_steps``: the whole plan's J gets a proven lower bound from blocks
+    of steps, no higher than J, its gap (J - bound) / J, and the plan file says so."""
+    scenario, legs = _carry()
+    plan = plan_contacts(scenario, legs, scenario.planner.with_overrides(plan_cost_bound_steps=5))
+    final = plan.stats.search.final_cto if plan.stats.search else None
+    assert plan.status == "solved" and final is not None and final.objective is not None
+    assert final.lower_bound is not None and final.lower_bound <= final.objective
+    assert final.gap == pytest.approx((final.objective - final.lower_bound) / final.objective)
+    assert final.bound_block_steps == 5
+    assert read_plan(write_plan(plan, tmp_path / "plan.json")).stats == plan.stats

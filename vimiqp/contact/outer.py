@@ -10,7 +10,8 @@ torques can give way to the next one.
 
 Two ways to start: from constant grasps or a feasibility MILP (``outer_approximation``),
 or from exact contacts known beforehand, the plan's own (``improve_known``, the whole
-plan's cost of issue #16).
+plan's cost of issue #16). ``relaxation_bound`` runs the loop for its lower bound alone
+(the blocks of the whole plan's bound, ``vimiqp.contact.bound``).
 """
 
 from __future__ import annotations
@@ -104,6 +105,22 @@ def improve_known(h: ModelHandles, P: CtoProblem, session: SolverSession,  # noq
         if polish(h, P, session, deadline) and cost_value(h) < exact[0][0]:
             exact.insert(0, (cost_value(h), snapshot(h)))
     return _best(h, exact, bound)
+
+
+def relaxation_bound(h: ModelHandles, P: CtoProblem, session: SolverSession,  # noqa: N803
+                     deadline: float) -> float | None:
+    """A lower bound on J over ``P``'s steps: outer approximation of the model as built,
+    with nothing polished, since only its masters' bound is wanted (``oa_iterations``
+    masters of at most ``mip_node_limit`` nodes; the upper bounds are the model's own QPs,
+    which keep the cuts where the loop needs them). None: the model has no solution
+    within its budgets, or no master ran."""
+    _first_cuts(h, P)
+    if not _feasible_schedule(h, session, deadline).has_solution:
+        return None
+    pool: Pool = []
+    binaries = h.free_binaries()
+    _add_to_pool(pool, *_upper_bound(h, P, session, deadline, binaries))
+    return _master_loop(h, P, session, deadline, binaries, pool, P.options.oa_iterations)
 
 
 def _known_pinned(h: ModelHandles, P: CtoProblem, known: KnownContacts  # noqa: N803

@@ -53,7 +53,10 @@ class FinalCto:
     when ``whole_plan``, else the last window's; None in older files);
     ``start_objective``, the whole plan's J as the search stitched it from its windows,
     before the whole-plan call; ``improved``, whether that call's contacts replaced the
-    stitched ones (else the objective is the stitched plan's J)."""
+    stitched ones (else the objective is the stitched plan's J). Added later, and written
+    only when there is one: ``bound_block_steps``, the steps per block of the block bound
+    (``planner.plan_cost_bound_steps``; the lower bound is then the best of it and the
+    masters')."""
 
     objective: float | None = None
     lower_bound: float | None = None
@@ -64,13 +67,17 @@ class FinalCto:
     whole_plan: bool = False
     start_objective: float | None = None
     improved: bool = False
+    bound_block_steps: int | None = None
 
     def to_dict(self) -> Json:
-        return {"objective": self.objective, "lower_bound": self.lower_bound,
-                "gap": self.gap, "torque_residual": self.torque_residual,
-                "polished": self.polished, "steps": self.steps,
-                "whole_plan": self.whole_plan, "start_objective": self.start_objective,
-                "improved": self.improved}
+        out: Json = {"objective": self.objective, "lower_bound": self.lower_bound,
+                     "gap": self.gap, "torque_residual": self.torque_residual,
+                     "polished": self.polished, "steps": self.steps,
+                     "whole_plan": self.whole_plan, "start_objective": self.start_objective,
+                     "improved": self.improved}
+        if self.bound_block_steps is not None:  # only with a block bound: older files as read
+            out["bound_block_steps"] = self.bound_block_steps
+        return out
 
     @classmethod
     def from_dict(cls, d: Json) -> FinalCto:
@@ -80,7 +87,8 @@ class FinalCto:
                    polished=_bool(d["polished"]), steps=_maybe_int(d["steps"]),
                    whole_plan=_bool(d["whole_plan"]),
                    start_objective=_maybe_float(d["start_objective"]),
-                   improved=_bool(d["improved"]))
+                   improved=_bool(d["improved"]),
+                   bound_block_steps=_maybe_int(d.get("bound_block_steps")))
 
 
 @dataclass(frozen=True)

@@ -64,8 +64,8 @@ FRICTION_KEYS = ("finger", "environment", "ground", "ground_support")
 GROUND_SUPPORTS = ("area", "vertices")
 FINGER_KEYS = ("count", "max_force", *LIMIT_KEYS)
 PLANNER_KEYS = ("slices", "slice_range", "dt", "max_samples", "mccormick_segments", "seed",
-                "time_limit", "screen_knots", "plan_cost", "plan_cost_rounds", "land_samples",
-                "ground_samples")
+                "time_limit", "screen_knots", "plan_cost", "plan_cost_rounds",
+                "plan_cost_bound_steps", "land_samples", "ground_samples")
 
 
 def parse_scenario(text: str, source: str) -> Scenario:
@@ -183,6 +183,8 @@ def _planner(block: Block, defaults: PlannerOptions) -> PlannerOptions:
         plan_cost=block.flag("plan_cost", defaults.plan_cost),
         plan_cost_rounds=block.integer("plan_cost_rounds", defaults.plan_cost_rounds, lo=0,
                                        hi=MAX_PLAN_COST_ROUNDS),
+        plan_cost_bound_steps=block.integer("plan_cost_bound_steps",
+                                            defaults.plan_cost_bound_steps, lo=0, hi=1000),
         land_samples=block.flag("land_samples", defaults.land_samples),
         ground_samples=block.flag("ground_samples", defaults.ground_samples),
     )

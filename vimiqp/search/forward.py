@@ -186,7 +186,7 @@ def _whole_plan_cost(search: _Search) -> tuple[str, str]:
     search.cto_calls += 1
     search.cto_build += whole.result.build_time
     search.cto_solve += whole.result.solve_time
-    if whole.result.status == "time_limit":
+    if whole.status == "time_limit":
         return "timeout", (f"time limit of {search.options.time_limit:g} s reached in the "
                            "final cost over the whole plan")
     search.whole = whole

@@ -6,8 +6,9 @@ With the object motion fixed, this stage solves one contact call over every step
 started from the plan's own contacts (``vimiqp.contact.outer.improve_known``): with their
 facets and contact points pinned the free fingers' pieces are found, the exact QP at those
 points and the cost descent over them lower J (by cutting-plane LPs: HiGHS's QP solver
-does not finish the whole plan's QP), and ``plan_cost_rounds`` masters (none by default)
-bound it from below. It is anytime and deterministic: the plan is kept unless the call
+does not finish the whole plan's QP), and ``plan_cost_rounds`` masters over the whole
+plan or ``plan_cost_bound_steps`` blocks of steps (``vimiqp.contact.bound``; neither by
+default) bound it from below. It is anytime and deterministic: the plan is kept unless the call
 returns cheaper contacts with exact torques, and every budget is a count (descent rounds,
 cutting planes, masters of at most ``mip_node_limit`` nodes), never the clock.
 """
@@ -20,7 +21,15 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from vimiqp.contact import ContactSolution, CtoProblem, CtoResult, build_problem, solve_cto
+from vimiqp.contact import (
+    BlockBound,
+    ContactSolution,
+    CtoProblem,
+    CtoResult,
+    block_lower_bound,
+    build_problem,
+    solve_cto,
+)
 from vimiqp.contact.cost import relative_gap, solution_cost
 from vimiqp.contact.problem import KnownContacts
 from vimiqp.options import PlannerOptions
@@ -35,7 +44,8 @@ log = logging.getLogger(__name__)
 @dataclass(frozen=True)
 class PlanCost:
     """The whole-plan cost call and what it gave: J (the cost's units) of the plan
-    before and after, the call's lower bound and relative gap (None: no bound)."""
+    before and after, the best lower bound (the call's masters' or the blocks') and the
+    relative gap (None: no bound), and the block bound if one was asked for."""
 
     result: CtoResult
     steps: int
@@ -44,6 +54,14 @@ class PlanCost:
     lower_bound: float | None
     gap: float | None
     improved: bool
+    blocks: BlockBound | None = None
+
+    @property
+    def status(self) -> str:
+        """``time_limit`` if the clock ended the call or its block bound, else the call's."""
+        if self.blocks is not None and self.blocks.status == "time_limit":
+            return "time_limit"
+        return self.result.status
 
     def final_cto(self) -> FinalCto:
         """The plan file's record of it (``stats.search.final_cto``)."""
@@ -53,7 +71,9 @@ class PlanCost:
                         torque_residual=r.torque_residual if kept else None,
                         polished=r.polished if kept else False, steps=self.steps,
                         whole_plan=True, start_objective=self.start_objective,
-                        improved=self.improved)
+                        improved=self.improved,
+                        bound_block_steps=None if self.blocks is None else
+                        self.blocks.blocks[0].end - self.blocks.blocks[0].first)
 
 
 def optimise_plan_cost(scenario: Scenario, trajectory: Trajectory, options: PlannerOptions,
@@ -62,8 +82,8 @@ def optimise_plan_cost(scenario: Scenario, trajectory: Trajectory, options: Plan
     ``deadline`` (a ``time.perf_counter()`` reading); store the cheaper contacts in it if
     the call found some.
 
-    A call that reaches the clock has status ``time_limit`` and changes nothing: the
-    caller ends the command, as for any contact call."""
+    A call (or block bound) that reaches the clock has status ``time_limit`` and changes
+    nothing: the caller ends the command, as for any contact call."""
     problem = _whole_plan_problem(scenario, trajectory, options)
     before = solution_cost(problem, _stitched_solution(trajectory, problem))
     left = deadline - time.perf_counter()
@@ -78,10 +98,16 @@ def optimise_plan_cost(scenario: Scenario, trajectory: Trajectory, options: Plan
     if improved and result.solution is not None:
         trajectory.store(problem, result.solution, 0)
     objective = min(after, before)
+    blocks = None
+    if options.plan_cost_bound_steps > 0 and result.status != "time_limit":
+        blocks = block_lower_bound(scenario, problem, options.plan_cost_bound_steps, deadline,
+                                   options.solver)
+        if blocks.bound is not None:
+            bound = blocks.bound if bound is None else max(bound, blocks.bound)
     log.debug("whole-plan cost over %d steps: J %.6g -> %.6g, bound %s (%s)",
               len(problem.steps), before, objective, bound, result.status)
     return PlanCost(result, len(problem.steps), before, objective, bound,
-                    relative_gap(objective, bound), improved)
+                    relative_gap(objective, bound), improved, blocks)
 
 
 def _whole_plan_problem(scenario: Scenario, trajectory: Trajectory, options: PlannerOptions
