@@ -42,6 +42,8 @@ from vimiqp.solver import SolveOutcome, SolverSession
 
 log = logging.getLogger(__name__)
 
+# masters in a row that leave the bound where it was, after which a bound-only loop stops
+BOUND_STALL = 2
 Pool = list[tuple[float, Snapshot]]  # (true J, solution) of schedules with a QP solution
 
 
@@ -111,7 +113,9 @@ def relaxation_bound(h: ModelHandles, P: CtoProblem, session: SolverSession,  # 
                      deadline: float) -> float | None:
     """A lower bound on J over ``P``'s steps: outer approximation of the model as built,
     with nothing polished, since only its masters' bound is wanted (``oa_iterations``
-    masters of at most ``mip_node_limit`` nodes; the upper bounds are the model's own QPs,
+    masters of at most ``mip_node_limit`` nodes, fewer once ``BOUND_STALL`` masters in a
+    row left the bound where it was: node-limited masters can repeat one dual bound for
+    every round, seen 15 times at 60 s each; the upper bounds are the model's own QPs,
     which keep the cuts where the loop needs them). None: the model has no solution
     within its budgets, or no master ran."""
     _first_cuts(h, P)
@@ -120,7 +124,8 @@ def relaxation_bound(h: ModelHandles, P: CtoProblem, session: SolverSession,  # 
     pool: Pool = []
     binaries = h.free_binaries()
     _add_to_pool(pool, *_upper_bound(h, P, session, deadline, binaries))
-    return _master_loop(h, P, session, deadline, binaries, pool, P.options.oa_iterations)
+    return _master_loop(h, P, session, deadline, binaries, pool, P.options.oa_iterations,
+                        stall=BOUND_STALL)
 
 
 def _known_pinned(h: ModelHandles, P: CtoProblem, known: KnownContacts  # noqa: N803
@@ -157,27 +162,40 @@ def _best(h: ModelHandles, pool: Pool, bound: float | None
 
 
 def _master_loop(h: ModelHandles, P: CtoProblem, session: SolverSession,  # noqa: N803
-                 deadline: float, binaries: list[pyo.Var], pool: Pool, rounds: int
-                 ) -> float | None:
+                 deadline: float, binaries: list[pyo.Var], pool: Pool, rounds: int,
+                 stall: int | None = None) -> float | None:
     """Masters and upper bounds until the gap is at most ``mip_gap``, ``rounds`` masters
-    at most; the best lower bound (None: no master ran; ``pool`` grows in place)."""
+    at most, and (with ``stall``) until that many masters in a row raised the bound by
+    less than ``mip_gap`` of it; the best lower bound (None: no master ran; ``pool``
+    grows in place)."""
     bound = None
+    stalled = 0
     for _ in range(rounds):
         if pool:
             restore_values(h, pool[0][1])
         master = session.solve(time_left(deadline), rel_gap=1e-5, warm_start=bool(pool))
         if not master.has_solution:
             break
+        before = bound
         if master.bound is not None:  # a master stopped by its node limit still has a dual bound
             bound = master.bound if bound is None else max(bound, master.bound)
+        stalled = stalled + 1 if _stalled(before, bound, P.options.mip_gap) else 0
         keep_tangent_cuts_here(h)
         _add_to_pool(pool, *_upper_bound(h, P, session, deadline, binaries))
         gap = relative_gap(pool[0][0], bound) if pool else None
         log.debug("outer approximation: master %s in %.2f s, bound %s, best %s, gap %s",
                   master.status, master.seconds, bound, pool[0][0] if pool else None, gap)
-        if gap is not None and gap <= P.options.mip_gap:
+        converged = gap is not None and gap <= P.options.mip_gap
+        if converged or (stall is not None and stalled >= stall):
             break
     return bound
+
+
+def _stalled(before: float | None, after: float | None, gap: float) -> bool:
+    """Whether a master left the bound where it was (within ``gap`` of it, relative)."""
+    if before is None or after is None:
+        return False
+    return after - before <= gap * max(abs(before), 1e-6)
 
 
 def _add_to_pool(pool: Pool, value: float, values: Snapshot | None) -> None:
