@@ -11,12 +11,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import time
 
 import numpy as np
 import pytest
 
 from tests.scenes import square_scenario
-from vimiqp.contact import build_problem, solve_cto
+from vimiqp.contact import ContactSolution, block_lower_bound, build_problem, solve_cto
 from vimiqp.contact.cost import solution_cost
 from vimiqp.geometry.polygons import to_world
 from vimiqp.motion.sampling import knots
@@ -121,3 +122,41 @@ def test_a_block_bound_is_below_the_plans_J_and_recorded(tmp_path) -> None:  # t
     assert final.gap == pytest.approx((final.objective - final.lower_bound) / final.objective)
     assert final.bound_block_steps == 5
     assert read_plan(write_plan(plan, tmp_path / "plan.json")).stats == plan.stats
+
+
+def _solution_of(plan: Plan, scenario: Scenario, first: int, end: int) -> ContactSolution:
+    """Steps first..end-1 of a plan file as a contact solution (each touching finger's
+    contact point s recovered from its position on its facet)."""
+    body = np.asarray(scenario.object.vertices, dtype=float)
+    steps = plan.steps[first:end]
+    s = np.zeros((scenario.fingers.count, len(steps)))
+    for i, step in enumerate(steps):
+        world = to_world(body, step.pose)
+        for c, finger in enumerate(step.fingers):
+            if finger.facet is not None:
+                a, b = world[finger.facet], world[(finger.facet + 1) % len(world)]
+                s[c, i] = (np.asarray(finger.position) - a) @ (b - a) / ((b - a) @ (b - a))
+    positions = np.array([[f.position for f in step.fingers] for step in steps])
+    forces = np.array([[f.force for f in step.fingers] for step in steps])
+    facets = np.array([[-1 if f.facet is None else f.facet for f in step.fingers]
+                       for step in steps])
+    empty = np.zeros((0, 2))
+    return ContactSolution(first, positions.transpose(1, 0, 2), forces.transpose(1, 0, 2),
+                           facets.T, s, empty, empty)
+
+
+@pytest.mark.slow
+def test_each_block_bound_is_below_the_plans_own_J_over_its_steps(carried) -> None:  # type: ignore[no-untyped-def]
+    """The plan restricted to a block is one solution of that block's relaxation, so the
+    block's proven bound can be no higher than the plan's J over those steps (the
+    acceleration terms reaching back over the block's start left out on both sides)."""
+    scenario, plan = carried
+    poses = np.array([step.pose for step in plan.steps])
+    whole = build_problem(scenario, poses, scenario.planner, with_cost=True)
+    bound = block_lower_bound(scenario, whole, 7, time.perf_counter() + 600.0)
+    assert bound.status == "bounded" and len(bound.blocks) == math.ceil(len(poses) / 7)
+    for block in bound.blocks:
+        own = build_problem(scenario, poses[:block.end], scenario.planner,
+                            first_step=block.first, with_cost=True)
+        plans_j = solution_cost(own, _solution_of(plan, scenario, block.first, block.end))
+        assert block.bound is not None and block.bound <= plans_j + 1e-6 * max(1.0, plans_j)
