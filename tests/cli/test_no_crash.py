@@ -123,7 +123,7 @@ def test_non_utf8_files_are_bad_input(tmp_path: Path, command: str) -> None:
 
 @pytest.mark.parametrize(("flag", "value"), [
     ("--seed", "-1"), ("--time-limit", "nan"), ("--time-limit", "inf"),
-    ("--seed", str(2**40)), ("--time-limit", "1e7"),
+    ("--seed", str(2**40)), ("--time-limit", "1e7"), ("--bound", "0"), ("--bound", "2.5"),
 ])
 def test_bad_flags_are_click_usage_errors(flag: str, value: str) -> None:
     result = run("plan", str(ROOT / "scenarios" / "peg.yaml"), flag, value)

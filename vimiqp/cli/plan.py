@@ -44,6 +44,12 @@ from vimiqp.simulate.options import SimulationOptions
 @click.option("--explore", is_flag=True,
               help="More effort after an exhausted plan: twice the motions per edge, and "
                    "every proposal kind (supported pivots too) at every edge.")
+@click.option("--bound", "bound_steps", type=click.IntRange(min=1, max=1000), default=None,
+              metavar="STEPS",
+              help="Also prove a lower bound on the plan's cost J (and so its gap) from "
+                   "blocks of STEPS steps (default: planner.plan_cost_bound_steps). Slow "
+                   "(0.5-6 minutes on the paper's plans with 10) and inside the time limit: "
+                   "a bound the clock ends makes the plan a timeout, so raise --time-limit.")
 @click.option("--no-render", is_flag=True, help="Do not draw plan.png and plan.gif.")
 @click.option("--simulate", is_flag=True,
               help="Also run a solved plan in MuJoCo: stats.simulation, simulation.json and "
@@ -53,7 +59,8 @@ from vimiqp.simulate.options import SimulationOptions
 @reports_errors
 def plan(file: str, out: str | None, seed: int | None, time_limit: float | None,
          solver: str | None, full: bool, max_samples: int | None, explore: bool,
-         no_render: bool, simulate: bool, verbose: int, quiet: bool) -> None:
+         bound_steps: int | None, no_render: bool, simulate: bool, verbose: int,
+         quiet: bool) -> None:
     """Plan the scenario FILE and write OUT/NAME/plan.json (+ plan.png, plan.gif).
 
     Exit 0 when solved, 1 when there is no plan (no_path, infeasible, exhausted, timeout),
@@ -63,7 +70,8 @@ def plan(file: str, out: str | None, seed: int | None, time_limit: float | None,
     scenario = load_scenario(file)
     options = scenario.planner.with_overrides(seed=seed, time_limit=time_limit, solver=solver,
                                               incremental=False if full else None,
-                                              max_samples=max_samples)
+                                              max_samples=max_samples,
+                                              plan_cost_bound_steps=bound_steps)
     options = options.explored() if explore else options
     folder = output_dir(out, scenario.name, PLAN_FILES + (SIMULATION_FILES if simulate else ()))
     sim_options = SimulationOptions() if simulate else None
