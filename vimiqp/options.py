@@ -99,7 +99,7 @@ class PlannerOptions:
     plan_cost: bool = True
     plan_cost_rounds: int = 0
     # a proven lower bound on the whole plan's J from blocks of this many steps, their
-    # coupling dropped (0: none; off by default: 1-2 minutes a plan, contact/bound.py)
+    # coupling dropped (0: none; off by default: 0.5-6 minutes a plan, contact/bound.py)
     plan_cost_bound_steps: int = 0
     qp_by_cutting_planes: bool = False  # fixed-schedule QPs as LPs on J's cuts (convex.py)
     incremental: bool = True  # solve only a window of recent steps plus the new motion
