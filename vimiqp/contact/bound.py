@@ -19,21 +19,21 @@ Each block is a relaxation in three more ways, all of which keep the inequality:
 - the object's kinematics are backward differences, so the first ``end`` poses give a
   block the same accelerations, contacts and cones as the whole plan has at its steps.
 
-A block's bound is its outer-approximation masters' (``outer.relaxation_bound``:
-``oa_iterations`` masters of at most ``mip_node_limit`` nodes, counts, never the clock).
+A block's bound is its outer-approximation masters' (``outer.outer_approximation``,
+nothing polished: ``oa_iterations`` masters of at most ``mip_node_limit`` nodes, fewer
+once ``BOUND_STALL`` in a row leave the bound where it was; counts, never the clock).
 A block without one counts with the floor of J, every margin at its widest.
 """
 
 from __future__ import annotations
 
 import logging
-import math
 import time
 from dataclasses import dataclass, replace
 from typing import Literal
 
 from vimiqp.contact.model import build_model
-from vimiqp.contact.outer import relaxation_bound
+from vimiqp.contact.outer import BOUND_STALL, outer_approximation
 from vimiqp.contact.problem import CtoProblem, build_problem
 from vimiqp.scenario import Scenario
 from vimiqp.solver import SolverSession
@@ -53,11 +53,13 @@ class Block:
 
 @dataclass(frozen=True)
 class BlockBound:
-    """The whole plan's lower bound on J (the cost's units), the sum over ``blocks``;
-    ``time_limit`` if the clock ended it (then ``bound`` is None)."""
+    """The whole plan's lower bound on J (the cost's units), the sum over ``blocks`` of
+    ``block_steps`` steps each (the last may be shorter); ``time_limit`` if the clock
+    ended it (then ``bound`` is None)."""
 
     status: Literal["bounded", "time_limit"]
     bound: float | None
+    block_steps: int
     blocks: tuple[Block, ...]
 
 
@@ -72,12 +74,12 @@ def block_lower_bound(scenario: Scenario, whole: CtoProblem, block_steps: int,
         problem = _block_problem(scenario, whole, first, end)
         bound = _bound(problem, deadline, solver)
         if time.perf_counter() >= deadline:
-            return BlockBound("time_limit", None, tuple(blocks))
+            return BlockBound("time_limit", None, block_steps, tuple(blocks))
         log.debug("block %d-%d: bound %s", first, end - 1, bound)
         blocks.append(Block(first, end, bound))
     total = sum(b.bound if b.bound is not None else _floor(whole, b.end - b.first)
                 for b in blocks)
-    return BlockBound("bounded", total, tuple(blocks))
+    return BlockBound("bounded", total, block_steps, tuple(blocks))
 
 
 def _block_problem(scenario: Scenario, whole: CtoProblem, first: int, end: int
@@ -96,12 +98,10 @@ def _bound(problem: CtoProblem, deadline: float, solver: str) -> float | None:
         return None
     h = build_model(problem)
     session = SolverSession(h.model, solver, problem.options.mip_node_limit)
-    return relaxation_bound(h, problem, session, deadline)
+    return outer_approximation(h, problem, session, deadline, stall=BOUND_STALL)[1]
 
 
 def _floor(problem: CtoProblem, steps: int) -> float:
     """The least J of ``steps`` steps: no force, no acceleration, every finger's margin
-    beta at the widest cone's (N), ``mu f_max / sqrt(1 + mu^2)``."""
-    mu = problem.mu_finger
-    widest = mu * problem.max_normal_force / math.sqrt(1 + mu * mu)
-    return -problem.options.weight_margin * widest * problem.fingers * steps
+    beta at its widest (``CtoProblem.widest_margin``)."""
+    return -problem.options.weight_margin * problem.widest_margin * problem.fingers * steps

@@ -65,4 +65,4 @@ def _margin(problem: CtoProblem, solution: ContactSolution, c: int, i: int) -> f
     normal = float(force @ problem.facet_normal[t, facet])
     tangential = float(force @ problem.facet_tangent[t, facet])
     beta = scale * (mu * normal - abs(tangential))
-    return min(max(beta, 0.0), scale * mu * problem.max_normal_force)
+    return min(max(beta, 0.0), problem.widest_margin)

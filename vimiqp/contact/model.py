@@ -262,7 +262,7 @@ def add_cost(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
     o = P.options
     mu = P.mu_finger
     scale = 1.0 / np.sqrt(1 + mu * mu)  # distance to the cone's edge per unit of slack
-    beta_max = scale * mu * P.max_normal_force  # the widest cone: full force, no tangent
+    beta_max = P.widest_margin  # the widest cone: full force, no tangent
     m.beta = pyo.Var(m.C, m.S, bounds=(0.0, beta_max))
     m.margin = pyo.ConstraintList()
     for c in m.C:

@@ -10,8 +10,8 @@ torques can give way to the next one.
 
 Two ways to start: from constant grasps or a feasibility MILP (``outer_approximation``),
 or from exact contacts known beforehand, the plan's own (``improve_known``, the whole
-plan's cost of issue #16). ``relaxation_bound`` runs the loop for its lower bound alone
-(the blocks of the whole plan's bound, ``vimiqp.contact.bound``).
+plan's cost of issue #16). The blocks of the whole plan's bound
+(``vimiqp.contact.bound``) run the first for its lower bound alone.
 """
 
 from __future__ import annotations
@@ -42,7 +42,8 @@ from vimiqp.solver import SolveOutcome, SolverSession
 
 log = logging.getLogger(__name__)
 
-# masters in a row that leave the bound where it was, after which a bound-only loop stops
+# masters in a row that leave the bound where it was, after which a call that wants only
+# the bound stops (``outer_approximation``'s ``stall``)
 BOUND_STALL = 2
 Pool = list[tuple[float, Snapshot]]  # (true J, solution) of schedules with a QP solution
 
@@ -56,14 +57,18 @@ def grasp_pinned(h: ModelHandles, grasp: Grasp) -> AbstractContextManager[None]:
 
 
 def outer_approximation(h: ModelHandles, P: CtoProblem, session: SolverSession,  # noqa: N803
-                        deadline: float, grasps: tuple[Grasp, ...] = ()
-                        ) -> tuple[SolveOutcome, float | None, Pool]:
+                        deadline: float, grasps: tuple[Grasp, ...] = (),
+                        stall: int | None = None) -> tuple[SolveOutcome, float | None, Pool]:
     """Convex MIQP by outer approximation: the best outcome, the lower bound, and every
     upper-bound solution found, cheapest first (the best is left loaded in the model).
 
     The constant grasps' QPs, or a feasibility MILP's, give the first upper bounds and
     cut points, so the first master is already tight (and an infeasible call is proved
-    at the price of a feasibility solve); each master starts from the best so far."""
+    at the price of a feasibility solve); each master starts from the best so far.
+    ``stall``: also stop once that many masters in a row left the bound where it was
+    (``BOUND_STALL`` for a call that wants the bound alone, ``vimiqp.contact.bound``:
+    node-limited masters can repeat one dual bound for every round, seen 15 times at
+    60 s each)."""
     _first_cuts(h, P)
     binaries = h.free_binaries()
     pool = _grasp_pool(h, P, session, deadline, grasps, binaries)
@@ -72,7 +77,8 @@ def outer_approximation(h: ModelHandles, P: CtoProblem, session: SolverSession, 
         if not first.has_solution:
             return first, None, []
         _add_to_pool(pool, *_upper_bound(h, P, session, deadline, binaries))
-    bound = _master_loop(h, P, session, deadline, binaries, pool, P.options.oa_iterations)
+    bound = _master_loop(h, P, session, deadline, binaries, pool, P.options.oa_iterations,
+                         stall)
     return _best(h, pool, bound)
 
 
@@ -109,25 +115,6 @@ def improve_known(h: ModelHandles, P: CtoProblem, session: SolverSession,  # noq
     return _best(h, exact, bound)
 
 
-def relaxation_bound(h: ModelHandles, P: CtoProblem, session: SolverSession,  # noqa: N803
-                     deadline: float) -> float | None:
-    """A lower bound on J over ``P``'s steps: outer approximation of the model as built,
-    with nothing polished, since only its masters' bound is wanted (``oa_iterations``
-    masters of at most ``mip_node_limit`` nodes, fewer once ``BOUND_STALL`` masters in a
-    row left the bound where it was: node-limited masters can repeat one dual bound for
-    every round, seen 15 times at 60 s each; the upper bounds are the model's own QPs,
-    which keep the cuts where the loop needs them). None: the model has no solution
-    within its budgets, or no master ran."""
-    _first_cuts(h, P)
-    if not _feasible_schedule(h, session, deadline).has_solution:
-        return None
-    pool: Pool = []
-    binaries = h.free_binaries()
-    _add_to_pool(pool, *_upper_bound(h, P, session, deadline, binaries))
-    return _master_loop(h, P, session, deadline, binaries, pool, P.options.oa_iterations,
-                        stall=BOUND_STALL)
-
-
 def _known_pinned(h: ModelHandles, P: CtoProblem, known: KnownContacts  # noqa: N803
                   ) -> AbstractContextManager[None]:
     """The facet binaries T[c, f, t] and the contact points s[c, t] of touching fingers
@@ -154,9 +141,10 @@ def _first_cuts(h: ModelHandles, P: CtoProblem) -> None:  # noqa: N803
 
 def _best(h: ModelHandles, pool: Pool, bound: float | None
           ) -> tuple[SolveOutcome, float | None, Pool]:
-    """The pool's cheapest solution, loaded, as the call's outcome."""
+    """The pool's cheapest solution, loaded, as the call's outcome (and the masters'
+    bound, which holds whether or not any upper bound was found)."""
     if not pool:  # schedules, but no QP solved within its budgets: no upper bound
-        return SolveOutcome("work_limit", None, None, 0.0), None, []
+        return SolveOutcome("work_limit", None, None, 0.0), bound, []
     restore_values(h, pool[0][1])
     return SolveOutcome("feasible", pool[0][0], bound, 0.0), bound, pool
 

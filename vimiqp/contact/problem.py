@@ -101,6 +101,14 @@ class CtoProblem:
     def facets(self) -> range:
         return range(len(self.facet_length))
 
+    @property
+    def widest_margin(self) -> float:
+        """The largest robustness margin beta of one finger (N, Fig. 6): the distance to
+        the cone's edge of the full normal force with no tangential part,
+        mu f_n,max / sqrt(1 + mu^2)."""
+        mu = self.mu_finger
+        return 1.0 / math.sqrt(1 + mu * mu) * mu * self.max_normal_force
+
     def object_piece_at(self, piece: int, t: int) -> HalfPlanes:
         """Object piece ``piece`` in the world frame at step t."""
         hp = self.object_pieces[piece]

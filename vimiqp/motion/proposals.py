@@ -79,7 +79,6 @@ def regrasp_steps(scenario: Scenario, options: PlannerOptions) -> int:
     return max(options.dwell_steps, math.ceil(2 * scenario.object.radius / per_step))
 
 
-
 @dataclass(frozen=True)
 class Edge:
     """One edge of the forward pass: from region ``here`` into ``there`` (for the final

@@ -73,7 +73,7 @@ class PlanCost:
                         whole_plan=True, start_objective=self.start_objective,
                         improved=self.improved,
                         bound_block_steps=None if self.blocks is None else
-                        self.blocks.blocks[0].end - self.blocks.blocks[0].first)
+                        self.blocks.block_steps)
 
 
 def optimise_plan_cost(scenario: Scenario, trajectory: Trajectory, options: PlannerOptions,
