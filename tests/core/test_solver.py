@@ -54,13 +54,32 @@ def test_a_mip_after_a_long_mip_stops_at_its_own_limit() -> None:
     model = build_model(build_problem(_scenario(), _carry(40), options)).model
     session = SolverSession(model)
     first = session.solve(time_limit=1.5, rel_gap=1e-9)
-    assert first.status in ("time_limit", "feasible") and first.seconds >= 1.4
+    assert first.status == "time_limit" and first.seconds >= 1.4  # the clock ended it
     corner = next(iter(model.px.values()))
     corner.setub(corner.ub - 1e-3)  # a changed model, so that HiGHS runs again
     second = session.solve(time_limit=0.2, rel_gap=1e-9)
-    assert second.status in ("time_limit", "feasible")
+    assert second.status == "time_limit"
     # 0.26 s against 2.07 s; with the clock added to its limit it ran 1.84 s
     assert second.seconds < 0.5 * first.seconds
+
+
+@pytest.mark.slow
+def test_a_mip_sees_no_clock_and_still_stops_at_its_deadline() -> None:
+    """HiGHS's MIP took another path under another limit it never reached (a block bound's
+    master hit its node limit with 24 s left, and was optimal with 986 s left), so a MIP
+    run gets no time_limit option and its deadline is an interrupt; an LP's limit stays."""
+    options = PlannerOptions(mccormick_segments=1)
+    model = build_model(build_problem(_scenario(), _carry(40), options)).model
+    session = SolverSession(model)
+    stopped = session.solve(time_limit=0.3, rel_gap=1e-9)
+    assert stopped.status == "time_limit" and 0.25 <= stopped.seconds < 1.0
+    highs = session._compiled.highs  # type: ignore[union-attr]
+    assert highs.getOptionValue("time_limit")[1] == math.inf
+    for v in model.component_data_objects(pyo.Var):
+        if v.is_binary():
+            v.domain = pyo.Reals
+    assert session.solve(time_limit=5.0).status == "optimal"
+    assert highs.getOptionValue("time_limit")[1] < math.inf
 
 
 @pytest.mark.slow

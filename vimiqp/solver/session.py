@@ -20,6 +20,8 @@ from __future__ import annotations
 import logging
 import math
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -107,14 +109,8 @@ class SolverSession:
         compiled = self._compiled
         compiled.sync()
         highs = compiled.highs
-        # HiGHS 1.16 compares an LP's or QP's time_limit with a run clock that adds up over
-        # every run of one Highs object (after a long master the next LP stopped at once),
-        # but a MIP's with the MIP's own time. Adding the clock to a MIP's limit gave each
-        # master all the time of the masters before it: a cost call that began after the
-        # deadline ran 529 s on a 35 s limit.
-        spent = 0.0 if compiled.has_integers else float(highs.getRunTime())
         options = {**HIGHS_OPTIONS, "mip_max_nodes": self.node_limit, "mip_rel_gap": rel_gap,
-                   "time_limit": time_limit + spent}
+                   "time_limit": _highs_time_limit(compiled, time_limit)}
         for key, value in options.items():
             highs.setOptionValue(key, value)
         if warm_start:  # set just before the run: any model edit would discard it
@@ -122,7 +118,8 @@ class SolverSession:
         # The C++ run, without highspy's Python interrupt callbacks: a signal's exception
         # (Ctrl-C, a batch worker's SIGTERM) is raised when the run returns (a run is
         # bounded by its work limits), where the CLI and the batch workers handle it.
-        highs.run()
+        with _deadline_interrupt(compiled, time.perf_counter() + time_limit):
+            highs.run()
         return _highs_ending(compiled)
 
     def _solve_legacy(self, time_limit: float, rel_gap: float) -> _Ending:
@@ -157,6 +154,53 @@ class SolverSession:
         return "error", None, None, f"{self.name} ended with {tc}"
 
 
+def _highs_time_limit(compiled: CompiledHighs, seconds: float) -> float:
+    """The time_limit option for HiGHS's next run, ``seconds`` from now.
+
+    A MIP gets none: its deadline is a user interrupt (``_deadline_interrupt``). HiGHS's
+    MIP took another path under another (unreached) limit: a block bound's master hit its
+    node limit with 24 s left where it was optimal with 986 s left (docs/performance.md,
+    "The block bound and the time limit"), so the seconds left, which depend on the
+    machine's speed, chose the bound. An LP or QP has no such choice; HiGHS 1.16 compares
+    its limit with a run clock that adds up over every run of one Highs object (after a
+    long master the next LP stopped at once), so the clock so far is added."""
+    if compiled.has_integers:
+        return math.inf
+    return seconds + float(compiled.highs.getRunTime())
+
+
+@contextmanager
+def _deadline_interrupt(compiled: CompiledHighs, deadline: float) -> Iterator[None]:
+    """Interrupt a MIP run of ``compiled`` at ``deadline`` (a ``time.perf_counter()``
+    reading): HiGHS then ends it as "Interrupted by user" (``time_limit`` without a
+    solution, and the caller's deadline check ends the call). An LP or QP run is left to
+    its time_limit option. The check is HiGHS's MIP interrupt callback, called between
+    nodes and root rounds; nothing in it may raise into HiGHS's C++ code, so an
+    exception there (a signal's) is kept and raised when the run returns."""
+    if not compiled.has_integers:
+        yield
+        return
+    raised: list[BaseException] = []
+
+    def check(kind: Any, message: str, data_out: Any, data_in: Any, user: Any) -> None:
+        try:
+            # HiGHS keeps the flag from one run to the next: it is set every time
+            data_in.user_interrupt = time.perf_counter() >= deadline
+        except BaseException as exc:  # noqa: BLE001 - re-raised after the run
+            raised.append(exc)
+            data_in.user_interrupt = True
+
+    highs = compiled.highs
+    highs.setCallback(check, None)
+    highs.startCallback(highspy.cb.HighsCallbackType.kCallbackMipInterrupt)
+    try:
+        yield
+    finally:
+        highs.stopCallback(highspy.cb.HighsCallbackType.kCallbackMipInterrupt)
+    if raised:
+        raise raised[0]
+
+
 def _highs_ending(compiled: CompiledHighs) -> _Ending:
     """The status, objective, bound and reason of HiGHS's last run; loads its solution into
     the model when it has one. (The mapping of pyomo's own HiGHS interface.)"""
@@ -178,8 +222,8 @@ def _highs_ending(compiled: CompiledHighs) -> _Ending:
         return "infeasible", None, None, ""
     if status in (kind.kIterationLimit, kind.kSolutionLimit):  # node or QP iteration limit
         return ("feasible" if has else "work_limit"), objective, bound, ""
-    if status in (kind.kTimeLimit, kind.kInterrupt):
-        return ("feasible" if has else "time_limit"), objective, bound, ""
+    if status in (kind.kTimeLimit, kind.kInterrupt):  # the clock ended it: nothing counts
+        return "time_limit", objective, bound, ""
     if has:
         return "feasible", objective, bound, ""
     # HiGHS's "Solve error" (and any other ending without a solution): the caller
