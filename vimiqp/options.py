@@ -34,7 +34,7 @@ WHOLE_RANGES: dict[str, tuple[int, int]] = {
     "plan_cost_rounds": (0, MAX_PLAN_COST_ROUNDS), "plan_cost_bound_steps": (0, 1000),
     "window": (0, 1000), "wide_window": (0, 1000), "dwell_steps": (0, 1000),
     "chunk_steps": (1, 1000), "mip_node_limit": (1, 10**9), "sweep_rounds": (0, 100),
-    "screen_retimes": (0, 5)}
+    "screen_retimes": (0, 5), "envelope_refinements": (0, 100)}
 POSITIVE = ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rotation",
             "contact_tolerance", "slip_speed", "torque_tolerance", "time_scale")
 NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", "p_edge",
@@ -90,6 +90,11 @@ class PlannerOptions:
     exact_polish: bool = True  # re-solve with contact points fixed so torques are exact
     finger_sweeps: bool = True  # keep idle fingers' straight moves out of a turning object
     sweep_rounds: int = 3  # re-solves of a contact call with more finger moves kept out
+    # re-solves of a feasibility call with the envelope cut where its torques were not
+    # exact and the polish found none (contact/optimise.py, _refined). Off: on the peg
+    # they proved nearly every such window infeasible but solved no more seeds, at about
+    # a third fewer calls per minute (docs/performance.md, "Inexact windows")
+    envelope_refinements: int = 0
     grasp_candidates: int = 16  # constant grasps tried before a feasibility call's MILP
     grasp_min_steps: int = 10  # ... in calls of at least this many steps (short: MILP first)
     oa_iterations: int = 20  # outer-approximation rounds of the final (cost) solve

@@ -60,7 +60,15 @@ def decode(m: pyo.ConcreteModel, P: CtoProblem) -> ContactSolution:  # noqa: N80
 def residuals(P: CtoProblem, sol: ContactSolution) -> tuple[float, float]:  # noqa: N803
     """Worst force (N) and torque (N m) balance residuals, recomputed with exact cross
     products from the decoded positions and forces (not the model's envelope)."""
-    worst_f = worst_tau = 0.0
+    forces, torques = step_residuals(P, sol)
+    return float(forces.max(initial=0.0)), float(torques.max(initial=0.0))
+
+
+def step_residuals(P: CtoProblem, sol: ContactSolution  # noqa: N803
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """Each optimised step's force (N) and torque (N m, about the com) balance residual,
+    with exact cross products from the decoded positions and forces."""
+    forces, torques = [], []
     for i, t in enumerate(P.steps):
         com = P.com[t]
         total = sol.forces[:, i].sum(axis=0)
@@ -75,9 +83,9 @@ def residuals(P: CtoProblem, sol: ContactSolution) -> tuple[float, float]:  # no
                 total = total + sol.ground_forces[g]
                 torque += _cross(np.asarray(gc.point) - com, sol.ground_forces[g])
         inertial = P.mass * (P.acceleration[t] - P.gravity)
-        worst_f = max(worst_f, float(np.linalg.norm(total - inertial)))
-        worst_tau = max(worst_tau, abs(torque - P.inertia * P.angular_acceleration[t]))
-    return worst_f, float(worst_tau)
+        forces.append(float(np.linalg.norm(total - inertial)))
+        torques.append(abs(torque - P.inertia * P.angular_acceleration[t]))
+    return np.array(forces), np.array(torques, dtype=float)
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> float:

@@ -132,9 +132,9 @@ def add_environment_forces(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa
 def add_envelope(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
     """Piecewise McCormick envelope of w = s * g (CT2, [18]), locally ideal form: one
     binary per piece of s, chosen only while in contact and kept across a sticking episode."""
-    K = P.options.mccormick_segments  # noqa: N806
-    lo, hi = P.options.facet_margin, 1.0 - P.options.facet_margin
-    edges = np.linspace(lo, hi, K + 1).tolist()  # Python floats (see add_finger_contact)
+    edges = list(P.envelope_edges)  # Python floats (see add_finger_contact)
+    K = len(edges) - 1  # noqa: N806
+    lo, hi = edges[0], edges[-1]
     g_max = float(np.max(P.facet_length)) * P.max_normal_force
     m.K = pyo.Set(initialize=range(K))
     m.y = pyo.Var(m.C, m.S, m.K, domain=pyo.Binary)

@@ -15,9 +15,11 @@ import time
 from dataclasses import dataclass, field, replace
 from typing import Literal
 
+import numpy as np
+
 from vimiqp.contact.convex import cost_value, time_left
 from vimiqp.contact.cost import relative_gap
-from vimiqp.contact.decode import ContactSolution, decode, residuals
+from vimiqp.contact.decode import ContactSolution, decode, residuals, step_residuals
 from vimiqp.contact.edits import restore_values
 from vimiqp.contact.grasps import Grasp, grasp_schedules
 from vimiqp.contact.handles import ModelHandles
@@ -29,6 +31,8 @@ from vimiqp.contact.problem import CtoProblem
 from vimiqp.solver import SolveOutcome, SolverSession, model_size
 
 log = logging.getLogger(__name__)
+
+REFINED_STEPS = 4  # steps whose contact points cut the envelope in one refinement round
 
 CtoStatus = Literal["feasible", "infeasible", "work_limit", "time_limit", "error"]
 
@@ -106,8 +110,48 @@ def _solve_schedules(problem: CtoProblem, deadline: float, solver: str) -> CtoRe
             return _clocked(result, deadline)
         grasps = ()  # every one was tried on the relaxation
         fine = _solve_once(problem, deadline, solver, grasps)
-        return _clocked(min((result, fine), key=_rank) if problem.with_cost else fine, deadline)
+        if problem.with_cost:
+            return _clocked(min((result, fine), key=_rank), deadline)
+        return _clocked(_refined(problem, fine, deadline, solver), deadline)
     return _clocked(_solve_once(problem, deadline, solver, grasps), deadline)
+
+
+def _refined(problem: CtoProblem, result: CtoResult, deadline: float, solver: str
+             ) -> CtoResult:
+    """Where a feasibility call's envelope torques are not exact and the polish found no
+    exact ones, cut the envelope's pieces at the contact points of the worst steps and
+    solve again, up to ``envelope_refinements`` times.
+
+    At a piece's edge the envelope is exact (w = s g), so the MILP can no longer buy a
+    torque there that the contact point cannot give: seen where a wall or a workspace
+    stops the point mid-piece (s = 0.483 of the peg's facet, inside the piece
+    0.425-0.5). Each cut only splits a piece, so the model stays a relaxation of the
+    paper's and an infeasible answer is still a proof."""
+    spent = (0.0, 0.0)  # build and solve seconds of the earlier rounds
+    for _ in range(problem.options.envelope_refinements):
+        if result.status != "feasible" or result.polished or result.solution is None \
+                or time.perf_counter() >= deadline:
+            break
+        cuts = refinement_breaks(problem, result.solution)
+        if not cuts:
+            break
+        log.debug("envelope not exact at s = %s: solved again with the pieces cut there",
+                  ", ".join(f"{c:.4f}" for c in cuts))
+        spent = (spent[0] + result.build_time, spent[1] + result.solve_time)
+        problem = replace(problem, envelope_breaks=problem.envelope_breaks + cuts)
+        result = _solve_once(problem, deadline, solver)
+    return replace(result, build_time=result.build_time + spent[0],
+                   solve_time=result.solve_time + spent[1])
+
+
+def refinement_breaks(problem: CtoProblem, solution: ContactSolution) -> tuple[float, ...]:
+    """The contact points s (ascending) of the fingers touching at the ``REFINED_STEPS``
+    steps whose exact torque residual is worst and above ``torque_tolerance`` of m g R."""
+    torques = step_residuals(problem, solution)[1]
+    worst = [i for i in np.argsort(-torques, kind="stable")[:REFINED_STEPS]
+             if torques[i] > problem.options.torque_tolerance * problem.torque_scale]
+    return tuple(sorted({float(solution.s[c, i]) for i in worst
+                         for c in range(problem.fingers) if solution.facets[c, i] >= 0}))
 
 
 def _clocked(result: CtoResult, deadline: float) -> CtoResult:

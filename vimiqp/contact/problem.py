@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from shapely.geometry import MultiPoint, Polygon
 
+from vimiqp.constants import GRAVITY
 from vimiqp.contact.environment import EnvContact, GroundContact, detect_contacts, ground_contacts
 from vimiqp.contact.freespace import (
     HalfPlanes,
@@ -27,6 +28,8 @@ from vimiqp.geometry.polygons import rotation
 from vimiqp.geometry.regions import convex_pieces
 from vimiqp.options import PlannerOptions
 from vimiqp.scenario import Scenario
+
+EDGE_SEPARATION = 1e-6  # of s: a break nearer an edge than this adds no piece
 
 
 @dataclass(frozen=True)
@@ -92,6 +95,10 @@ class CtoProblem:
     # exact contacts known beforehand (a plan's own), from which a cost call starts
     # (the whole plan's cost, issue #16)
     start: KnownContacts | None = None
+    # contact points s (0..1 along a facet) where the envelope's pieces are cut besides
+    # its mccormick_segments equal ones, for every finger and step: added by solve_cto
+    # where the envelope's torques were not exact and the polish found none
+    envelope_breaks: tuple[float, ...] = ()
 
     @property
     def steps(self) -> range:
@@ -100,6 +107,25 @@ class CtoProblem:
     @property
     def facets(self) -> range:
         return range(len(self.facet_length))
+
+    @property
+    def torque_scale(self) -> float:
+        """m g R (N m), R the largest distance from the com to a vertex: the unit of the
+        torque tolerance (``vimiqp.search.exactness.torque_scale``, from the poses)."""
+        t = self.first_step
+        radius = float(np.max(np.linalg.norm(self.facet_a[t] - self.com[t], axis=1)))
+        return self.mass * GRAVITY * radius
+
+    @property
+    def envelope_edges(self) -> tuple[float, ...]:
+        """The envelope's piece edges along s: ``mccormick_segments`` equal pieces between
+        the facet margins, cut again at ``envelope_breaks`` (ascending Python floats)."""
+        lo, hi = self.options.facet_margin, 1.0 - self.options.facet_margin
+        edges = np.linspace(lo, hi, self.options.mccormick_segments + 1).tolist()
+        for cut in sorted(self.envelope_breaks):
+            if lo < cut < hi and min(abs(cut - e) for e in edges) > EDGE_SEPARATION:
+                edges.append(float(cut))
+        return tuple(sorted(edges))
 
     @property
     def widest_margin(self) -> float:
