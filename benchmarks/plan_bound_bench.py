@@ -18,14 +18,13 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from plan_cost_bench import trajectory_of
-
 from vimiqp.contact import block_lower_bound, build_problem
 from vimiqp.contact.cost import solution_cost
 from vimiqp.contact.decode import ContactSolution
 from vimiqp.scenario.reader import load_scenario
 from vimiqp.search import plan
 from vimiqp.search.plan_cost import _stitched_solution, _whole_plan_problem
+from vimiqp.search.trajectory import trajectory_from_plan
 
 TIME_LIMIT = 1800.0
 
@@ -41,7 +40,7 @@ def main(argv: list[str]) -> None:
     print(f"# {scenario.name}: {searched.status}, {len(searched.steps)} steps, J "
           f"{final.objective:.6g}, search {time.perf_counter() - t0:.1f} s; "
           f"{platform.processor() or platform.machine()}, load {os.getloadavg()[0]:.1f}")
-    trajectory = trajectory_of(searched)
+    trajectory = trajectory_from_plan(searched)
     whole = _whole_plan_problem(scenario, trajectory, options)
     stitched = _stitched_solution(trajectory, whole)
     for setting in sizes:

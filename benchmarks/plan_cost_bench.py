@@ -19,36 +19,12 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
-from vimiqp.geometry.polygons import to_world
-from vimiqp.planfile import Plan
 from vimiqp.scenario.reader import load_scenario
 from vimiqp.search import plan
 from vimiqp.search.plan_cost import optimise_plan_cost
-from vimiqp.search.trajectory import StepContacts, Trajectory
+from vimiqp.search.trajectory import trajectory_from_plan
 
 TIME_LIMIT = 600.0
-
-
-def trajectory_of(result: Plan) -> Trajectory:
-    """A solved plan's poses and contacts as the search's trajectory (each touching
-    finger's contact point s recovered from its position on its facet)."""
-    trajectory = Trajectory()
-    trajectory.extend(np.array([step.pose for step in result.steps]))
-    body = np.asarray(result.object.vertices, dtype=float)
-    for i, step in enumerate(result.steps):
-        world = to_world(body, step.pose)
-        s = []
-        for finger in step.fingers:
-            if finger.facet is None:
-                s.append(0.0)
-                continue
-            a, b = world[finger.facet], world[(finger.facet + 1) % len(world)]
-            s.append(float((np.asarray(finger.position) - a) @ (b - a) / ((b - a) @ (b - a))))
-        trajectory.contacts[i] = StepContacts(step.fingers, tuple(s),
-                                              step.environment_forces, step.ground_forces)
-    return trajectory
 
 
 def main(argv: list[str]) -> None:
@@ -65,7 +41,7 @@ def main(argv: list[str]) -> None:
     print("| masters | J stitched | J after | lower bound | gap | improved | status | s |")
     print("|---|---|---|---|---|---|---|---|")
     for rounds in budgets:
-        trajectory = trajectory_of(searched)
+        trajectory = trajectory_from_plan(searched)
         t = time.perf_counter()
         whole = optimise_plan_cost(scenario, copy.deepcopy(trajectory),
                                    options.with_overrides(plan_cost=True, plan_cost_rounds=rounds),

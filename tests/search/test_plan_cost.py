@@ -24,6 +24,11 @@ from vimiqp.motion.sampling import knots
 from vimiqp.planfile import Plan, read_plan, write_plan
 from vimiqp.scenario import Pose, Scenario
 from vimiqp.search.forward import plan_contacts
+from vimiqp.search.trajectory import (
+    plan_contact_points,
+    plan_from_trajectory,
+    trajectory_from_plan,
+)
 from vimiqp.verify import verify_plan
 
 REST, UP, AWAY = (0.0, 0.1, 0.0), (0.0, 0.3, 0.0), (0.4, 0.3, 0.0)
@@ -127,15 +132,8 @@ def test_a_block_bound_is_below_the_plans_J_and_recorded(tmp_path) -> None:  # t
 def _solution_of(plan: Plan, scenario: Scenario, first: int, end: int) -> ContactSolution:
     """Steps first..end-1 of a plan file as a contact solution (each touching finger's
     contact point s recovered from its position on its facet)."""
-    body = np.asarray(scenario.object.vertices, dtype=float)
     steps = plan.steps[first:end]
-    s = np.zeros((scenario.fingers.count, len(steps)))
-    for i, step in enumerate(steps):
-        world = to_world(body, step.pose)
-        for c, finger in enumerate(step.fingers):
-            if finger.facet is not None:
-                a, b = world[finger.facet], world[(finger.facet + 1) % len(world)]
-                s[c, i] = (np.asarray(finger.position) - a) @ (b - a) / ((b - a) @ (b - a))
+    s = plan_contact_points(plan)[first:end].T
     positions = np.array([[f.position for f in step.fingers] for step in steps])
     forces = np.array([[f.force for f in step.fingers] for step in steps])
     facets = np.array([[-1 if f.facet is None else f.facet for f in step.fingers]
@@ -143,6 +141,28 @@ def _solution_of(plan: Plan, scenario: Scenario, first: int, end: int) -> Contac
     empty = np.zeros((0, 2))
     return ContactSolution(first, positions.transpose(1, 0, 2), forces.transpose(1, 0, 2),
                            facets.T, s, empty, empty)
+
+
+@pytest.mark.slow
+def test_a_plan_read_back_as_a_trajectory_gives_the_same_plan(carried) -> None:  # type: ignore[no-untyped-def]
+    """``trajectory_from_plan`` inverts ``plan_from_trajectory``, and each touching
+    finger's recovered contact point puts it on its facet."""
+    scenario, plan = carried
+    again = plan_from_trajectory(scenario, trajectory_from_plan(plan), plan.status,
+                                 plan.message, plan.stats, plan.node_path)
+    assert again.steps == plan.steps
+    body = np.asarray(scenario.object.vertices, dtype=float)
+    touching = 0
+    for step, points in zip(plan.steps, plan_contact_points(plan), strict=True):
+        world = to_world(body, step.pose)
+        for finger, s in zip(step.fingers, points, strict=True):
+            if finger.facet is None:
+                continue
+            touching += 1
+            a, b = world[finger.facet], world[(finger.facet + 1) % len(world)]
+            assert 0.0 <= s <= 1.0
+            assert np.linalg.norm(a + s * (b - a) - np.asarray(finger.position)) < 1e-4
+    assert touching > 0
 
 
 @pytest.mark.slow

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vimiqp.contact import ContactSolution, CtoProblem, FingerBoundary
+from vimiqp.geometry.polygons import to_world
 from vimiqp.planfile import ContactForce, FingerState, Plan, PlanObject, PlanStats, Step
 from vimiqp.scenario import Scenario
 
@@ -98,3 +99,31 @@ def plan_from_trajectory(scenario: Scenario, trajectory: Trajectory | None, stat
         start=scenario.start.as_tuple(), goal=scenario.goal.as_tuple(), steps=steps,
         message=message, stats=stats, node_path=node_path,
     )
+
+
+def trajectory_from_plan(plan: Plan) -> Trajectory:
+    """A solved plan's poses and contacts as the search's trajectory: the inverse of
+    ``plan_from_trajectory`` (each touching finger's contact point s recovered from its
+    position on its facet, ``plan_contact_points``)."""
+    trajectory = Trajectory()
+    trajectory.extend(np.array([step.pose for step in plan.steps]))
+    for i, (step, s) in enumerate(zip(plan.steps, plan_contact_points(plan), strict=True)):
+        trajectory.contacts[i] = StepContacts(step.fingers, tuple(float(v) for v in s),
+                                              step.environment_forces, step.ground_forces)
+    return trajectory
+
+
+def plan_contact_points(plan: Plan) -> np.ndarray:
+    """Steps x fingers: where each finger touches its facet, s in 0..1 from the facet's
+    first vertex (the object's vertices, CCW, in the body frame, placed at the step's
+    pose); 0 for a finger off contact."""
+    body = np.asarray(plan.object.vertices, dtype=float)
+    fingers = max((len(step.fingers) for step in plan.steps), default=0)
+    s = np.zeros((len(plan.steps), fingers))
+    for i, step in enumerate(plan.steps):
+        world = to_world(body, step.pose)
+        for c, finger in enumerate(step.fingers):
+            if finger.facet is not None:
+                a, b = world[finger.facet], world[(finger.facet + 1) % len(world)]
+                s[i, c] = (np.asarray(finger.position) - a) @ (b - a) / ((b - a) @ (b - a))
+    return s
