@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 import math
+import os
+import signal
+import threading
+import time
 
 import numpy as np
 import pyomo.environ as pyo
@@ -80,6 +84,24 @@ def test_a_mip_sees_no_clock_and_still_stops_at_its_deadline() -> None:
             v.domain = pyo.Reals
     assert session.solve(time_limit=5.0).status == "optimal"
     assert highs.getOptionValue("time_limit")[1] < math.inf
+
+
+@pytest.mark.slow
+def test_ctrl_c_during_a_mip_ends_it_and_is_raised_after_it() -> None:
+    """A signal's handler may not run inside HiGHS's interrupt callback (its exception was
+    lost in HiGHS: "Solve error", and the plan went on): SIGINT is held, ends the run,
+    and its KeyboardInterrupt is raised when the run returns."""
+    options = PlannerOptions(mccormick_segments=1)
+    model = build_model(build_problem(_scenario(), _carry(40), options)).model
+    session = SolverSession(model)
+    handler = signal.getsignal(signal.SIGINT)
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        session.solve(time_limit=30.0, rel_gap=1e-9)
+    assert time.perf_counter() - start < 5.0  # the run was ended, not waited out
+    assert signal.getsignal(signal.SIGINT) is handler  # restored
 
 
 @pytest.mark.slow

@@ -20,8 +20,6 @@ from __future__ import annotations
 import logging
 import math
 import time
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -32,6 +30,7 @@ from pyomo.opt import TerminationCondition as LegacyTC
 
 from vimiqp.errors import SolverError
 from vimiqp.solver.compiled import CompiledHighs
+from vimiqp.solver.interrupt import deadline_interrupt
 
 log = logging.getLogger(__name__)
 
@@ -44,6 +43,10 @@ Status = Literal["optimal", "feasible", "infeasible", "work_limit", "time_limit"
 # feasible start, a valid if poor upper bound, where it would otherwise use the whole call.
 HIGHS_OPTIONS: dict[str, Any] = {"mip_pool_soft_limit": 500, "threads": 1, "output_flag": False,
                                  "qp_iteration_limit": 10000, "random_seed": 0}
+# A MILP solved with this relative gap or more only seeks a feasible point (a schedule).
+# HiGHS's restarts (presolve again once enough integers are fixed at the root) do not
+# pay there: without them the T unpeg's four slowest proofs took 24.3 s, not 36.6 s.
+FEASIBILITY_GAP = 1.0
 # pyomo's own HiGHS interface, through SolverFactory (``--solver highs-pyomo``)
 PYOMO_HIGHS = "highs-pyomo"
 
@@ -110,7 +113,8 @@ class SolverSession:
         compiled.sync()
         highs = compiled.highs
         options = {**HIGHS_OPTIONS, "mip_max_nodes": self.node_limit, "mip_rel_gap": rel_gap,
-                   "time_limit": _highs_time_limit(compiled, time_limit)}
+                   "time_limit": _highs_time_limit(compiled, time_limit),
+                   "mip_allow_restart": rel_gap < FEASIBILITY_GAP}
         for key, value in options.items():
             highs.setOptionValue(key, value)
         if warm_start:  # set just before the run: any model edit would discard it
@@ -118,7 +122,7 @@ class SolverSession:
         # The C++ run, without highspy's Python interrupt callbacks: a signal's exception
         # (Ctrl-C, a batch worker's SIGTERM) is raised when the run returns (a run is
         # bounded by its work limits), where the CLI and the batch workers handle it.
-        with _deadline_interrupt(compiled, time.perf_counter() + time_limit):
+        with deadline_interrupt(compiled, time.perf_counter() + time_limit):
             highs.run()
         return _highs_ending(compiled)
 
@@ -157,7 +161,7 @@ class SolverSession:
 def _highs_time_limit(compiled: CompiledHighs, seconds: float) -> float:
     """The time_limit option for HiGHS's next run, ``seconds`` from now.
 
-    A MIP gets none: its deadline is a user interrupt (``_deadline_interrupt``). HiGHS's
+    A MIP gets none: its deadline is a user interrupt (``deadline_interrupt``). HiGHS's
     MIP took another path under another (unreached) limit: a block bound's master hit its
     node limit with 24 s left where it was optimal with 986 s left (docs/performance.md,
     "The block bound and the time limit"), so the seconds left, which depend on the
@@ -167,38 +171,6 @@ def _highs_time_limit(compiled: CompiledHighs, seconds: float) -> float:
     if compiled.has_integers:
         return math.inf
     return seconds + float(compiled.highs.getRunTime())
-
-
-@contextmanager
-def _deadline_interrupt(compiled: CompiledHighs, deadline: float) -> Iterator[None]:
-    """Interrupt a MIP run of ``compiled`` at ``deadline`` (a ``time.perf_counter()``
-    reading): HiGHS then ends it as "Interrupted by user" (``time_limit`` without a
-    solution, and the caller's deadline check ends the call). An LP or QP run is left to
-    its time_limit option. The check is HiGHS's MIP interrupt callback, called between
-    nodes and root rounds; nothing in it may raise into HiGHS's C++ code, so an
-    exception there (a signal's) is kept and raised when the run returns."""
-    if not compiled.has_integers:
-        yield
-        return
-    raised: list[BaseException] = []
-
-    def check(kind: Any, message: str, data_out: Any, data_in: Any, user: Any) -> None:
-        try:
-            # HiGHS keeps the flag from one run to the next: it is set every time
-            data_in.user_interrupt = time.perf_counter() >= deadline
-        except BaseException as exc:  # noqa: BLE001 - re-raised after the run
-            raised.append(exc)
-            data_in.user_interrupt = True
-
-    highs = compiled.highs
-    highs.setCallback(check, None)
-    highs.startCallback(highspy.cb.HighsCallbackType.kCallbackMipInterrupt)
-    try:
-        yield
-    finally:
-        highs.stopCallback(highspy.cb.HighsCallbackType.kCallbackMipInterrupt)
-    if raised:
-        raise raised[0]
 
 
 def _highs_ending(compiled: CompiledHighs) -> _Ending:

@@ -1,0 +1,89 @@
+"""The deadline of a HiGHS MIP run as a user interrupt, and signals held while it runs.
+
+A MIP gets no time_limit option (``session._highs_time_limit`` says why), so the
+command's deadline reaches it through HiGHS's MIP interrupt callback, which HiGHS calls
+between nodes and root rounds. That callback is Python code run from HiGHS's C++ code.
+A signal handler's exception raised there (Ctrl-C's KeyboardInterrupt, a batch worker's
+SIGTERM) would be lost inside HiGHS: seen as "Solve error", and a plan that ignored
+Ctrl-C. So while the run lasts, SIGINT and SIGTERM are only recorded; the callback then
+interrupts the run, and the signal's own handler runs when the run returns, as it did
+when HiGHS ran without callbacks.
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import Any
+
+import highspy
+
+from vimiqp.solver.compiled import CompiledHighs
+
+HELD_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+MIP_INTERRUPT = highspy.cb.HighsCallbackType.kCallbackMipInterrupt
+
+
+@contextmanager
+def deadline_interrupt(compiled: CompiledHighs, deadline: float) -> Iterator[None]:
+    """Interrupt a MIP run of ``compiled`` at ``deadline`` (a ``time.perf_counter()``
+    reading) or at a held signal: HiGHS then ends it as "Interrupted by user" (status
+    ``time_limit``; the caller's deadline check ends the call, the signal's handler the
+    command). An LP or QP run is left to its time_limit option."""
+    if not compiled.has_integers:
+        yield
+        return
+    raised: list[BaseException] = []
+    with held_signals() as held:
+
+        def check(kind: Any, message: str, data_out: Any, data_in: Any, user: Any) -> None:
+            try:
+                # HiGHS keeps the flag from one run to the next: it is set every time
+                data_in.user_interrupt = bool(held) or time.perf_counter() >= deadline
+            except BaseException as exc:  # noqa: BLE001 - re-raised after the run
+                raised.append(exc)
+                data_in.user_interrupt = True
+
+        highs = compiled.highs
+        highs.setCallback(check, None)
+        highs.startCallback(MIP_INTERRUPT)
+        try:
+            yield
+        finally:
+            highs.stopCallback(MIP_INTERRUPT)
+    if raised:
+        raise raised[0]
+
+
+@contextmanager
+def held_signals() -> Iterator[list[int]]:
+    """Record SIGINT and SIGTERM instead of handling them, and yield the list they are
+    recorded in; on leaving, restore the handlers and run the first held signal's own
+    handler (its exception, e.g. KeyboardInterrupt, is raised here). Outside the main
+    thread nothing is held: Python runs signal handlers only in the main thread, so no
+    handler can run inside a callback there."""
+    held: list[int] = []
+    if threading.current_thread() is not threading.main_thread():
+        yield held
+        return
+    previous: dict[int, Any] = {number: signal.getsignal(number) for number in HELD_SIGNALS}
+    for signum in HELD_SIGNALS:
+        signal.signal(signum, lambda number, frame: held.append(number))
+    try:
+        yield held
+    finally:
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+        if held:
+            _deliver(held[0], previous[held[0]])
+
+
+def _deliver(number: int, handler: Any) -> None:
+    """Run ``handler`` (as ``signal.getsignal`` gave it) for signal ``number``."""
+    if callable(handler):
+        handler(number, None)
+    elif handler == signal.SIG_DFL:
+        signal.raise_signal(number)  # the default action, now that it is restored
