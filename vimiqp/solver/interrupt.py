@@ -1,7 +1,8 @@
-"""The deadline of a HiGHS MIP run as a user interrupt, and signals held while it runs.
+"""How the command's deadline reaches a HiGHS run: an LP's or QP's time_limit option, a
+MIP's user interrupt, and the signals held while a MIP runs.
 
-A MIP gets no time_limit option (``session._highs_time_limit`` says why), so the
-command's deadline reaches it through HiGHS's MIP interrupt callback, which HiGHS calls
+A MIP gets no time_limit option (``time_limit_option`` says why), so the command's
+deadline reaches it through HiGHS's MIP interrupt callback, which HiGHS calls
 between nodes and root rounds. That callback is Python code run from HiGHS's C++ code.
 A signal handler's exception raised there (Ctrl-C's KeyboardInterrupt, a batch worker's
 SIGTERM) would be lost inside HiGHS: seen as "Solve error", and a plan that ignored
@@ -12,6 +13,7 @@ when HiGHS ran without callbacks.
 
 from __future__ import annotations
 
+import math
 import signal
 import threading
 import time
@@ -27,6 +29,21 @@ HELD_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 MIP_INTERRUPT = highspy.cb.HighsCallbackType.kCallbackMipInterrupt
 
 
+def time_limit_option(compiled: CompiledHighs, seconds: float) -> float:
+    """The time_limit option for HiGHS's next run of ``compiled``, ``seconds`` from now.
+
+    A MIP gets none: its deadline is a user interrupt (``deadline_interrupt``). HiGHS's
+    MIP took another path under another (unreached) limit: a block bound's master hit its
+    node limit with 24 s left where it was optimal with 986 s left (docs/performance.md,
+    "The block bound and the time limit"), so the seconds left, which depend on the
+    machine's speed, chose the bound. An LP or QP has no such choice; HiGHS 1.16 compares
+    its limit with a run clock that adds up over every run of one Highs object (after a
+    long master the next LP stopped at once), so the clock so far is added."""
+    if compiled.has_integers:
+        return math.inf
+    return seconds + float(compiled.highs.getRunTime())
+
+
 @contextmanager
 def deadline_interrupt(compiled: CompiledHighs, deadline: float) -> Iterator[None]:
     """Interrupt a MIP run of ``compiled`` at ``deadline`` (a ``time.perf_counter()``
@@ -36,16 +53,11 @@ def deadline_interrupt(compiled: CompiledHighs, deadline: float) -> Iterator[Non
     if not compiled.has_integers:
         yield
         return
-    raised: list[BaseException] = []
     with held_signals() as held:
 
         def check(kind: Any, message: str, data_out: Any, data_in: Any, user: Any) -> None:
-            try:
-                # HiGHS keeps the flag from one run to the next: it is set every time
-                data_in.user_interrupt = bool(held) or time.perf_counter() >= deadline
-            except BaseException as exc:  # noqa: BLE001 - re-raised after the run
-                raised.append(exc)
-                data_in.user_interrupt = True
+            # HiGHS keeps the flag from one run to the next: it is set every time
+            data_in.user_interrupt = bool(held) or time.perf_counter() >= deadline
 
         highs = compiled.highs
         highs.setCallback(check, None)
@@ -54,8 +66,6 @@ def deadline_interrupt(compiled: CompiledHighs, deadline: float) -> Iterator[Non
             yield
         finally:
             highs.stopCallback(MIP_INTERRUPT)
-    if raised:
-        raise raised[0]
 
 
 @contextmanager

@@ -30,7 +30,7 @@ from pyomo.opt import TerminationCondition as LegacyTC
 
 from vimiqp.errors import SolverError
 from vimiqp.solver.compiled import CompiledHighs
-from vimiqp.solver.interrupt import deadline_interrupt
+from vimiqp.solver.interrupt import deadline_interrupt, time_limit_option
 
 log = logging.getLogger(__name__)
 
@@ -113,15 +113,15 @@ class SolverSession:
         compiled.sync()
         highs = compiled.highs
         options = {**HIGHS_OPTIONS, "mip_max_nodes": self.node_limit, "mip_rel_gap": rel_gap,
-                   "time_limit": _highs_time_limit(compiled, time_limit),
+                   "time_limit": time_limit_option(compiled, time_limit),
                    "mip_allow_restart": rel_gap < FEASIBILITY_GAP}
         for key, value in options.items():
             highs.setOptionValue(key, value)
         if warm_start:  # set just before the run: any model edit would discard it
             compiled.offer_start(compiled.columns)
-        # The C++ run, without highspy's Python interrupt callbacks: a signal's exception
-        # (Ctrl-C, a batch worker's SIGTERM) is raised when the run returns (a run is
-        # bounded by its work limits), where the CLI and the batch workers handle it.
+        # The C++ run, without highspy's Python interrupt callbacks: a signal (Ctrl-C, a
+        # batch worker's SIGTERM) is held while it lasts and handled when it returns, where
+        # the CLI and the batch workers handle it (vimiqp.solver.interrupt).
         with deadline_interrupt(compiled, time.perf_counter() + time_limit):
             highs.run()
         return _highs_ending(compiled)
@@ -156,21 +156,6 @@ class SolverSession:
         if has:
             return "feasible", obj, bound, ""
         return "error", None, None, f"{self.name} ended with {tc}"
-
-
-def _highs_time_limit(compiled: CompiledHighs, seconds: float) -> float:
-    """The time_limit option for HiGHS's next run, ``seconds`` from now.
-
-    A MIP gets none: its deadline is a user interrupt (``deadline_interrupt``). HiGHS's
-    MIP took another path under another (unreached) limit: a block bound's master hit its
-    node limit with 24 s left where it was optimal with 986 s left (docs/performance.md,
-    "The block bound and the time limit"), so the seconds left, which depend on the
-    machine's speed, chose the bound. An LP or QP has no such choice; HiGHS 1.16 compares
-    its limit with a run clock that adds up over every run of one Highs object (after a
-    long master the next LP stopped at once), so the clock so far is added."""
-    if compiled.has_integers:
-        return math.inf
-    return seconds + float(compiled.highs.getRunTime())
 
 
 def _highs_ending(compiled: CompiledHighs) -> _Ending:
