@@ -40,8 +40,9 @@ POSITIVE = ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rot
 NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", "p_edge",
                 "facet_margin", "finger_reach", "weight_force", "weight_acceleration",
                 "weight_margin")
-FLAGS = ("pivot_samples", "land_samples", "ground_samples", "every_proposal", "exact_polish",
-         "incremental", "finger_sweeps", "screen_knots", "qp_by_cutting_planes", "plan_cost")
+FLAGS = ("pivot_samples", "pivot_first", "land_samples", "ground_samples", "every_proposal",
+         "exact_polish", "incremental", "finger_sweeps", "screen_knots", "qp_by_cutting_planes",
+         "plan_cost")
 MAX_TIME_SCALE = 64.0  # a motion's knots per leg at most this many times the paced number
 
 @dataclass(frozen=True)
@@ -68,6 +69,7 @@ class PlannerOptions:
     max_step_translation: float = 0.1  # metres the object may move in one step
     max_step_rotation: float = math.radians(20.0)  # radians it may turn in one step
     pivot_samples: bool = True  # also try turning about a touching corner (tries 2-3)
+    pivot_first: bool = True  # sagittal: a resting object's turn tries the pivot first
     land_samples: bool = True  # sagittal: also set an unsupported object down (proposals.py)
     ground_samples: bool = False  # sagittal: from a rest, first try to end resting (measured off)
     every_proposal: bool = False  # --explore: every proposal kind at every edge (proposals.py)

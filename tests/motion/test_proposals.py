@@ -14,13 +14,15 @@ import math
 
 import numpy as np
 import pytest
-from shapely.geometry import Point, box
+from shapely.geometry import Point, Polygon, box
 
 from tests.scenes import BOX, square_scenario
 from vimiqp.finger_limits import FingerLimits
 from vimiqp.geometry.collision import free_space
 from vimiqp.geometry.polygons import to_world
 from vimiqp.motion.proposals import Edge, EdgeTries, paced_for_fingers
+from vimiqp.motion.sampling import Motion
+from vimiqp.motion.try_order import pivot_first
 from vimiqp.options import PlannerOptions
 from vimiqp.roadmap import Region
 from vimiqp.scenario import Environment, Fingers, Pose
@@ -33,6 +35,7 @@ LEDGE = Environment(BOX.boundary, (((0.3, 0.0), (1.0, 0.0), (1.0, 0.3), (0.3, 0.
 ON_FLOOR = (0.0, 0.1, 0.0)
 IN_AIR = (0.2, 0.6, 0.0)
 DEFAULT = ["straight", "straight", "pivot", "pivot"]
+PIVOT_FIRST = ["pivot", "pivot", "straight", "straight"]
 AIRBORNE = ["support0", "support0", "support1", "support1"] + DEFAULT
 
 
@@ -45,17 +48,26 @@ def _region(theta: float, x0: float, y0: float, x1: float, y1: float, index: int
 HERE = _region(0.0, -0.9, 0.1, 0.9, 0.9)  # the square's C-free at theta = 0 in the box
 TURNED = _region(TURN, -1 + HALF_DIAGONAL, HALF_DIAGONAL, 1 - HALF_DIAGONAL, 1 - HALF_DIAGONAL, 1)
 RIGHT = _region(0.0, 0.3, 0.1, 0.9, 0.9, 1)  # the right part of HERE, same orientation
+# TURNED cut at y = 0.2 into two regions of one slice: HIGH above, LOW along the floor
+HIGH = _region(TURN, -1 + HALF_DIAGONAL, 0.2, 1 - HALF_DIAGONAL, 1 - HALF_DIAGONAL, 2)
+LOW = _region(TURN, -1 + HALF_DIAGONAL, HALF_DIAGONAL, 1 - HALF_DIAGONAL, 0.2, 3)
+# the turned slice's piece whose lower edge rises to the right of x = -0.1: the pivot
+# about the bottom-left vertex ends in it, the straight line's target is above the floor
+_RISING = Polygon([(-1 + HALF_DIAGONAL, HALF_DIAGONAL), (-0.1, HALF_DIAGONAL), (0.1, 0.3),
+                   (-1 + HALF_DIAGONAL, 0.3)])
+RISING = Region(4, 4, TURN, _RISING, (_RISING.centroid.x, _RISING.centroid.y))
 
 
 def _tries(current: tuple[float, float, float], there: Region = TURNED,
            environment: Environment = BOX, goal: Pose | None = None, seed: int = 0,
-           **options: object) -> EdgeTries:
+           siblings: tuple[Region, ...] = (), **options: object) -> EdgeTries:
     scenario = square_scenario(environment)
     if goal is not None:
         scenario = dataclasses.replace(scenario, goal=goal)
-    options = {"land_samples": False, **options}  # the landing tries: test_landing.py
+    # the landing tries: test_landing.py; the pivot first: its own tests below
+    options = {"land_samples": False, "pivot_first": False, **options}
     edge = Edge(scenario, PlannerOptions().with_overrides(**options), free_space(environment),
-                HERE, HERE if goal is not None else there, goal is not None)
+                HERE, HERE if goal is not None else there, goal is not None, siblings)
     return EdgeTries(edge, current, np.random.default_rng(seed))
 
 
@@ -71,11 +83,56 @@ def _vertices(pose: np.ndarray) -> np.ndarray:
 
 
 def test_turn_of_an_object_on_the_floor_tries_straight_pivot_then_random() -> None:
-    assert _kinds(_tries(ON_FLOOR)) == DEFAULT + ["random"] * 8
+    """The straight line collides here (turning about its centre sinks a corner), so the
+    pivot has no reason to come first."""
+    assert _kinds(_tries(ON_FLOOR, pivot_first=True)) == DEFAULT + ["random"] * 8
+
+
+@pytest.mark.parametrize(("straight_end", "pivot_end", "first"), [
+    ((0.0, 0.4, math.pi / 2), (-0.2, 0.1, math.pi / 2), "pivot"),  # lifted off; stands
+    ((0.0, 0.4, math.pi / 4), (-0.1, HALF_DIAGONAL, math.pi / 4), "straight"),  # on a vertex
+    ((0.3, 0.1, math.pi / 2), (-0.2, 0.1, math.pi / 2), "straight"),  # the line ends resting
+])
+def test_the_pivot_comes_first_only_where_the_straight_line_lifts_off_and_it_stands(
+        straight_end, pivot_end, first) -> None:
+    """``pivot_first`` on made motions (only their ends matter): the square resting on
+    the floor turns; the pivot pair comes first only when the straight line would leave it
+    touching nothing and the pivot ends where it stands on its own (on a facet, its
+    centre of mass above the span of the touching vertices), never with the option off."""
+    def motion(end: tuple[float, float, float], kind: str) -> Motion:
+        return Motion(np.array([end]), end, end, kind)  # type: ignore[arg-type]
+
+    there = dataclasses.replace(TURNED, theta=straight_end[2])
+    made = {"straight": motion(straight_end, "straight"), "pivot": motion(pivot_end, "pivot")}
+    for on in (True, False):
+        edge = Edge(square_scenario(), PlannerOptions(pivot_first=on), free_space(BOX), HERE,
+                    there, False)
+        kinds = pivot_first(edge, ON_FLOOR, ("straight", "pivot"), made)
+        assert kinds[0] == (first if on else "straight")
+
+
+def test_a_pivot_may_end_in_a_sibling_region_of_the_next_slice() -> None:
+    """The next slice cut in two: the edge's region ``HIGH`` lies 0.2 m up, its sibling
+    ``LOW`` along the floor. The straight line ends in HIGH with the square 5.9 cm off
+    the floor; the pivot keeps a vertex on the floor at every knot and ends in LOW, so it
+    is a motion of this edge only with LOW as a sibling (``Edge.siblings``), and the
+    search then arrives in LOW (``Edge.arrival``). A try into a sibling comes after the
+    tries into the edge's own region, the pivot first included."""
+    alone = _tries(ON_FLOOR, there=HIGH, pivot_first=True)
+    assert alone.kind(2) == "pivot" and alone.motion(2) is None  # its end is not in HIGH
+    tries = _tries(ON_FLOOR, there=HIGH, siblings=(LOW,), pivot_first=True)
+    assert _kinds(tries) == DEFAULT + ["random"] * 8
+    straight, pivot = tries.motion(0), tries.motion(2)
+    assert pivot is not None and straight is not None
+    assert max(_vertices(p)[:, 1].min() for p in pivot.poses) < 1e-6
+    assert tries.edge.arrival(pivot.target) is LOW
+    assert _vertices(straight.poses[-1])[:, 1].min() == pytest.approx(0.2 - HALF_DIAGONAL)
+    assert tries.edge.arrival(straight.target) is HIGH
 
 
 def test_turn_of_an_object_in_the_air_tries_both_supports_first() -> None:
     assert _kinds(_tries(IN_AIR)) == AIRBORNE + ["random"] * 4
+    assert _kinds(_tries(IN_AIR, pivot_first=True)) == AIRBORNE + ["random"] * 4  # not resting
 
 
 def test_object_in_the_air_that_does_not_turn_has_no_support_tries() -> None:
@@ -99,6 +156,15 @@ def test_goal_edge_turns_to_the_goal_orientation() -> None:
     """The final edge's orientation is the goal's, not the (same) region's."""
     assert _kinds(_tries(IN_AIR, goal=Pose(0.2, 0.6, TURN))) == AIRBORNE + ["random"] * 4
     assert _kinds(_tries(IN_AIR, goal=Pose(0.5, 0.6, 0.0))) == DEFAULT + ["random"] * 8
+
+
+def test_a_goal_edge_that_starts_at_the_goal_rests_one_knot_there() -> None:
+    """A pivot can end exactly at the goal pose; the goal edge's straight try is then one
+    rest knot at the goal (before, it was no motion, and a random try carried the block
+    0.45 m up and back down: block-pivot, session 11)."""
+    motion = _tries(ON_FLOOR, goal=Pose(*ON_FLOOR)).motion(0)
+    assert motion is not None and motion.poses.shape == (1, 3)
+    assert np.array_equal(motion.poses[0], ON_FLOOR) and motion.target == ON_FLOOR
 
 
 # --- the motions of the tries ---

@@ -10,12 +10,14 @@ import math
 
 import numpy as np
 import pytest
+from shapely.geometry import Point, box
 
 import vimiqp.search.forward as forward
 from tests.scenes import square_scenario
 from vimiqp.geometry.collision import free_space
+from vimiqp.geometry.polygons import to_world
 from vimiqp.motion.proposals import EdgeTries
-from vimiqp.roadmap import Roadmap, build_roadmap, value_iteration
+from vimiqp.roadmap import Region, Roadmap, RoadmapValues, Slice, build_roadmap, value_iteration
 
 
 @pytest.fixture(scope="module")
@@ -60,3 +62,44 @@ def test_odd_tries_rest_first_and_rejected_tries_leave_no_trace(monkeypatch, roa
         assert np.allclose(new[:rest], start) and len(new) == rest + len(motion.poses)
         assert np.allclose(new[rest:], motion.poses)
         assert not np.allclose(new[rest], start)  # the motion itself starts moving
+
+
+def test_a_pivot_that_ends_in_a_sibling_region_moves_the_search_there(monkeypatch) -> None:
+    """A hand-made roadmap: the square's slice at 0 (region 0) and the slice at 45
+    degrees cut at y = 0.2 into HIGH (1, the goal's region, so the edge to it comes first)
+    and LOW (2, along the floor). The edge 0 -> 1 is tried with LOW as a sibling. The
+    (stubbed) contact level passes only motions that end with the square on the floor:
+    the straight line into HIGH, tried first, ends in the air and is rejected; the pivot
+    about the vertex it rests on ends in LOW: the new frame is region 2, which covers the
+    last pose, and the edge to it counts as tried."""
+    scenario = square_scenario()
+    turn, half = math.pi / 4, 0.1 * math.sqrt(2)
+    boxes = [(0.0, box(-0.9, 0.1, 0.9, 0.9)), (turn, box(-1 + half, 0.2, 1 - half, 1 - half)),
+             (turn, box(-1 + half, half, 1 - half, 0.2))]
+    regions = tuple(Region(k, 0 if theta == 0 else 1, theta, polygon,
+                           (polygon.centroid.x, polygon.centroid.y))
+                    for k, (theta, polygon) in enumerate(boxes))
+    slices = (Slice(0, 0.0, regions[0].polygon, (0,)),
+              Slice(1, turn, regions[1].polygon.union(regions[2].polygon), (1, 2)))
+    roadmap = Roadmap(slices, regions, ((0, 1), (0, 2), (1, 2)), ((1, 2), (0, 2), (0, 1)),
+                      start_region=0, goal_region=1, rotation_scale=0.1)
+    values = RoadmapValues(np.array([1.0, 0.0, 0.5]), 2, True, "")
+    options = scenario.planner.with_overrides(pivot_first=True, land_samples=False)
+    search = forward._Search(scenario, options, roadmap, values, np.random.default_rng(0),
+                             math.inf, None, free=free_space(scenario.environment))
+    search.trajectory.extend(np.array([(0.0, 0.1, 0.0)]))
+    shape = np.asarray(scenario.object.vertices, dtype=float)
+    seen: list[int] = []
+
+    def on_the_floor(search_: forward._Search, length: int, goal: bool) -> bool:
+        seen.append(len(search_.trajectory) - length)
+        return bool(to_world(shape, tuple(search_.trajectory.poses[-1]))[:, 1].min() < 1e-6)
+
+    monkeypatch.setattr(forward, "_check_contacts", on_the_floor)
+    stack = [forward._Frame(0, 1)]
+    frame = forward._expand(search, stack)
+    assert frame is not None and frame.region == 2 and stack[0].tried == {1, 2}
+    assert len(seen) == 3  # the straight pair rejected, then the pivot
+    end = search.trajectory.poses[-1]
+    assert regions[2].polygon.buffer(1e-6).covers(Point(end[0], end[1]))
+    assert end[2] == pytest.approx(turn)

@@ -20,13 +20,12 @@ from __future__ import annotations
 import dataclasses
 import logging
 import math
-from dataclasses import dataclass
 
 import numpy as np
 from shapely.geometry import Point
-from shapely.geometry.base import BaseGeometry
 
 from vimiqp.geometry.surfaces import settle_poses, world_surfaces
+from vimiqp.motion.edge import Edge
 from vimiqp.motion.sampling import (
     Motion,
     Pose3,
@@ -41,9 +40,11 @@ from vimiqp.motion.sampling import (
     supported,
     vertex_supports,
 )
+from vimiqp.motion.try_order import own_region_first, pivot_first
 from vimiqp.options import MAX_TIME_SCALE, PlannerOptions
-from vimiqp.roadmap import Region
 from vimiqp.scenario import Scenario
+
+__all__ = ["Edge", "EdgeTries", "paced_for_fingers", "propose", "regrasp_steps", "settled"]
 
 log = logging.getLogger(__name__)
 
@@ -79,19 +80,6 @@ def regrasp_steps(scenario: Scenario, options: PlannerOptions) -> int:
     return max(options.dwell_steps, math.ceil(2 * scenario.object.radius / per_step))
 
 
-@dataclass(frozen=True)
-class Edge:
-    """One edge of the forward pass: from region ``here`` into ``there`` (for the final
-    motion to the goal pose, both are the goal region and ``goal`` is set)."""
-
-    scenario: Scenario
-    options: PlannerOptions
-    free: BaseGeometry
-    here: Region
-    there: Region
-    goal: bool
-
-
 class EdgeTries:
     """The motions of one edge's tries from one pose. A deterministic proposal (straight,
     pivot, support) is made once: the two tries of a pair differ only by the rest the
@@ -99,8 +87,13 @@ class EdgeTries:
 
     def __init__(self, edge: Edge, current: Pose3, rng: np.random.Generator) -> None:
         self.edge, self.current, self.rng = edge, current, rng
-        self.kinds = _try_order(edge, current)
-        self._made: dict[str, Motion | None] = {}
+        kinds = _try_order(edge, current)
+        # the deterministic motions draw nothing from rng, so making them now changes no
+        # random try; a pivot's end is set by its turn, so it is known only once made
+        self._made: dict[str, Motion | None] = {
+            kind: settled(edge, current, propose(edge, kind, 0, current, rng)) for kind in kinds}
+        self.kinds = own_region_first(edge, pivot_first(edge, current, kinds, self._made),
+                                      self._made)
 
     def kind(self, attempt: int) -> str:
         """straight, pivot, support0 / support1 (first / second support) or random."""
@@ -109,12 +102,9 @@ class EdgeTries:
     def motion(self, attempt: int) -> Motion | None:
         """The motion of try ``attempt``, or None if it would collide."""
         kind = self.kind(attempt)
-        if kind not in self._made:
-            motion = settled(self.edge, self.current,
-                             propose(self.edge, kind, attempt, self.current, self.rng))
-            if kind == "random":
-                return motion
-            self._made[kind] = motion
+        if kind == "random":
+            return settled(self.edge, self.current,
+                           propose(self.edge, kind, attempt, self.current, self.rng))
         return self._made[kind]
 
     def slower(self, attempt: int, motion: Motion, scale: float) -> Motion | None:
@@ -176,10 +166,10 @@ def _try_order(edge: Edge, current: Pose3) -> tuple[str, ...]:
     if not edge.options.pivot_samples:
         return ("straight",)
     sagittal = edge.scenario.plane == "sagittal"
-    turning = abs(_theta(edge) - current[2]) > 1e-9 and sagittal
+    turning = abs(edge.theta - current[2]) > 1e-9 and sagittal
     airborne = turning and not contact_vertices(edge.free, edge.scenario.object, current,
                                                 edge.options.contact_snap)
-    order = _AIRBORNE_TRIES if airborne else \
+    order: tuple[str, ...] = _AIRBORNE_TRIES if airborne else \
         _EVERY_TRY if edge.options.every_proposal else _TRIES
     if not (edge.options.land_samples and sagittal):
         return order
@@ -192,10 +182,6 @@ def _try_order(edge: Edge, current: Pose3) -> tuple[str, ...]:
     # after the deterministic tries, before the random ones (nearly all of which go through
     # the air): first, it undid the peg's deliberate lift (docs/performance.md)
     return (*order, "land")
-
-
-def _theta(edge: Edge) -> float:
-    return edge.scenario.goal.theta if edge.goal else edge.there.theta
 
 
 def _pivot(edge: Edge, current: Pose3) -> Motion | None:
@@ -247,7 +233,7 @@ def _land(edge: Edge, current: Pose3) -> Motion | None:
     down = build_motion(edge.free, scenario.object, current, current, drop, "straight", o)
     if down is None:
         return None
-    if abs(_theta(edge) - current[2]) > 1e-9:
+    if abs(edge.theta - current[2]) > 1e-9:
         rest = _pivot_lowest_first(edge, drop)
     else:
         rest = _slide(edge, drop)
@@ -340,7 +326,7 @@ def _lowered_target(edge: Edge, start: Pose3) -> Pose3 | None:
 def _turn_about(edge: Edge, start: Pose3, pivot: np.ndarray) -> Motion | None:
     """The pivot from ``start`` about ``pivot`` into the next region (or on to the goal)."""
     scenario, o = edge.scenario, edge.options
-    motion = pivot_motion(edge.free, scenario.object, start, pivot, _theta(edge), o)
+    motion = pivot_motion(edge.free, scenario.object, start, pivot, edge.theta, o)
     if motion is None:
         return None
     end = motion.target
@@ -350,16 +336,20 @@ def _turn_about(edge: Edge, start: Pose3, pivot: np.ndarray) -> Motion | None:
         if rest is None:
             return None
         return Motion(np.vstack([motion.poses, rest.poses]), end, rest.target, "pivot")
-    return motion if edge.there.polygon.buffer(1e-6).covers(Point(end[0], end[1])) else None
+    return motion if edge.arrival(end) is not None else None
 
 
 def _sample(edge: Edge, current: Pose3, attempt: int, rng: np.random.Generator
             ) -> Motion | None:
     """Sec. IV-B: a target in the regions' overlap (or the goal), an intermediate pose in
-    the current region; try 0 is the straight line."""
+    the current region; try 0 is the straight line. On a goal edge that starts at the
+    goal pose (a pivot can end exactly there), the straight line is one rest knot at the
+    goal: there is nowhere to go, and a random try would carry the object away and back."""
     scenario, o = edge.scenario, edge.options
     overlap = edge.here.polygon.intersection(edge.there.polygon)
     target = scenario.goal.as_tuple() if edge.goal else \
         sample_target(overlap, current, edge.there.theta, attempt, rng)
+    if edge.goal and attempt == 0 and max(abs(np.subtract(target, current))) <= 1e-9:
+        return Motion(np.array([target]), target, target, "straight")
     via, kind = sample_via(edge.here.polygon, current, target, attempt, rng, o)
     return build_motion(edge.free, scenario.object, current, via, target, kind, o)

@@ -247,14 +247,14 @@ def vertex_supports(free: BaseGeometry, shape: ObjectShape, current: Pose3,
                 continue
             pose = (float(x), float(y), theta)
             if penetration_depth(free, object_polygon(shape, pose)) <= MOTION_TOLERANCE:
-                unstable = gravity and not _rests(free, shape, pose)
+                unstable = gravity and not rests(free, shape, pose)
                 supports.append((unstable, math.hypot(x - current[0], y - current[1]),
                                  pose, corner))
     supports.sort(key=lambda item: item[:2])
     return [(pose, corner) for _, _, pose, corner in supports]
 
 
-def _rests(free: BaseGeometry, shape: ObjectShape, pose: Pose3) -> bool:
+def rests(free: BaseGeometry, shape: ObjectShape, pose: Pose3) -> bool:
     """Whether the centre of mass lies above the span of the touching vertices (gravity
     along -y), so the object could stand there without fingers."""
     touching = contact_vertices(free, shape, pose, 2 * MOTION_TOLERANCE)

@@ -6,9 +6,11 @@ from vimiqp.roadmap.values import (
     RoadmapValues,
     best_region_path,
     edge_value,
+    slice_neighbours,
     successors_by_value,
     value_iteration,
 )
 
 __all__ = ["Region", "Roadmap", "RoadmapValues", "Slice", "best_region_path", "build_roadmap",
-           "edge_value", "region_distance", "successors_by_value", "value_iteration"]
+           "edge_value", "region_distance", "slice_neighbours", "successors_by_value",
+           "value_iteration"]

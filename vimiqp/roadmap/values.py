@@ -98,6 +98,15 @@ def successors_by_value(roadmap: Roadmap, values: RoadmapValues, i: int,
     return tuple(j for v, j in sorted(scored) if math.isfinite(v))
 
 
+def slice_neighbours(roadmap: Roadmap, i: int, j: int,
+                     exclude: frozenset[int] | set[int] = frozenset()) -> tuple[int, ...]:
+    """The neighbours of N_i in N_j's slice other than j and not in ``exclude``, by index:
+    where a pivot of the edge i -> j may end instead of N_j (its end is set by the turn)."""
+    slice_index = roadmap.regions[j].slice_index
+    return tuple(k for k in roadmap.neighbours[i] if k != j and k not in exclude
+                 and roadmap.regions[k].slice_index == slice_index)
+
+
 def best_region_path(roadmap: Roadmap, values: RoadmapValues) -> tuple[int, ...]:
     """Greedy descent of the values from the start region to the goal; () if unreachable."""
     if not values.reachable:

@@ -65,7 +65,7 @@ GROUND_SUPPORTS = ("area", "vertices")
 FINGER_KEYS = ("count", "max_force", *LIMIT_KEYS)
 PLANNER_KEYS = ("slices", "slice_range", "dt", "max_samples", "mccormick_segments", "seed",
                 "time_limit", "screen_knots", "plan_cost", "plan_cost_rounds",
-                "plan_cost_bound_steps", "land_samples", "ground_samples")
+                "plan_cost_bound_steps", "land_samples", "ground_samples", "pivot_first")
 
 
 def parse_scenario(text: str, source: str) -> Scenario:
@@ -187,6 +187,7 @@ def _planner(block: Block, defaults: PlannerOptions) -> PlannerOptions:
                                             defaults.plan_cost_bound_steps, lo=0, hi=1000),
         land_samples=block.flag("land_samples", defaults.land_samples),
         ground_samples=block.flag("ground_samples", defaults.ground_samples),
+        pivot_first=block.flag("pivot_first", defaults.pivot_first),
     )
     try:
         return defaults.with_overrides(**values)

@@ -26,9 +26,11 @@ from vimiqp.motion.proposals import Edge, EdgeTries, paced_for_fingers, regrasp_
 from vimiqp.options import PlannerOptions
 from vimiqp.planfile import FinalCto, Plan, PlanStats, RoadmapStats, SearchStats
 from vimiqp.roadmap import (
+    Region,
     Roadmap,
     RoadmapValues,
     build_roadmap,
+    slice_neighbours,
     successors_by_value,
     value_iteration,
 )
@@ -227,7 +229,8 @@ def _expand(search: _Search, stack: list[_Frame]) -> _Frame | None:
     frame = stack[-1]
     on_path = frozenset(f.region for f in stack)
     path = tuple(f.region for f in stack)
-    successors = list(successors_by_value(*search.graph(), frame.region,
+    roadmap, values = search.graph()
+    successors = list(successors_by_value(roadmap, values, frame.region,
                                           on_path | frame.tried))
     if search.options.successor_order == "random":  # ablation: no value-iteration guidance
         search.rng.shuffle(successors)
@@ -236,8 +239,14 @@ def _expand(search: _Search, stack: list[_Frame]) -> _Frame | None:
         if (path, j) in search.dead:
             continue
         search.edges_tried += 1
-        if _try_edge(search, frame.region, j, goal=False):
-            return _Frame(j, len(search.trajectory))
+        # where a pivot may end instead (Edge.siblings): j's slice, not dead on this path
+        siblings = tuple(roadmap.regions[k] for k in
+                         slice_neighbours(roadmap, frame.region, j, on_path | frame.tried)
+                         if (path, k) not in search.dead)
+        arrived = _try_edge(search, frame.region, j, goal=False, siblings=siblings)
+        if arrived is not None:
+            frame.tried.add(arrived)
+            return _Frame(arrived, len(search.trajectory))
         search.dead.add((path, j))  # V(E_ij) = inf (Sec. IV-A.3), for this path
         log.debug("edge %d -> %d failed", frame.region, j)
     return None
@@ -254,15 +263,17 @@ def _backtrack(search: _Search, stack: list[_Frame]) -> None:
 
 def _reach_goal(search: _Search, frame: _Frame) -> bool:
     """The final motion to the exact goal pose, with the quadratic cost."""
-    return _try_edge(search, frame.region, frame.region, goal=True)
+    return _try_edge(search, frame.region, frame.region, goal=True) is not None
 
 
-def _try_edge(search: _Search, i: int, j: int, goal: bool) -> bool:
+def _try_edge(search: _Search, i: int, j: int, goal: bool,
+              siblings: tuple[Region, ...] = ()) -> int | None:
     """Sample motions from the current pose into region j (or to the goal) until one
-    passes the contact optimisation; append it to the trajectory."""
+    passes the contact optimisation; append it to the trajectory and return the region
+    it ends in (j, or one of ``siblings`` where a pivot ends); None if none passes."""
     regions = search.graph()[0].regions
     edge = Edge(search.scenario, paced_for_fingers(search.scenario, search.options), search.free,
-                regions[i], regions[j], goal)
+                regions[i], regions[j], goal, siblings)
     x, y, theta = (float(v) for v in search.trajectory.poses[-1])
     current = (x, y, theta)
     tries = EdgeTries(edge, current, search.rng)
@@ -286,10 +297,11 @@ def _try_edge(search: _Search, i: int, j: int, goal: bool) -> bool:
             continue
         search.trajectory.extend(np.array([current] * dwell + list(motion.poses)))
         if _check_contacts(search, length, goal):
-            _report(search, i, j, attempt)
-            return True
+            arrived = j if goal else edge.arrival_index(motion.target)
+            _report(search, i, arrived, attempt)
+            return arrived
         search.trajectory.truncate(length)
-    return False
+    return None
 
 
 def _check_contacts(search: _Search, length: int, goal: bool) -> bool:

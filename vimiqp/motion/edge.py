@@ -1,0 +1,50 @@
+"""One edge of the forward pass as the motion level sees it (paper Sec. IV-B): the
+regions it leaves and enters, and the regions of the entered slice a pivot may end in
+instead (issue #17). Positions are body-origin positions (m), world frame."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from shapely.geometry import Point
+from shapely.geometry.base import BaseGeometry
+
+from vimiqp.motion.sampling import Pose3
+from vimiqp.options import PlannerOptions
+from vimiqp.roadmap import Region
+from vimiqp.scenario import Scenario
+
+
+@dataclass(frozen=True)
+class Edge:
+    """One edge of the forward pass: from region ``here`` into ``there`` (for the final
+    motion to the goal pose, both are the goal region and ``goal`` is set)."""
+
+    scenario: Scenario
+    options: PlannerOptions
+    free: BaseGeometry
+    here: Region
+    there: Region
+    goal: bool
+    # Regions of ``there``'s slice that the search may enter from ``here`` instead: a
+    # pivot turns about a fixed vertex, so where it ends is set by the turn, not chosen,
+    # and may fall in another convex piece of the same slice (the resting part of it)
+    siblings: tuple[Region, ...] = ()
+
+    def arrival(self, pose: Pose3) -> Region | None:
+        """The region, ``there`` first, then a sibling, whose polygon covers the body
+        origin of ``pose`` (within 1e-6 m); None if none does."""
+        point = Point(pose[0], pose[1])
+        return next((r for r in (self.there, *self.siblings)
+                     if r.polygon.buffer(1e-6).covers(point)), None)
+
+    @property
+    def theta(self) -> float:
+        """The orientation (rad) the edge turns to: the goal's on the final edge, else
+        the next region's slice."""
+        return self.scenario.goal.theta if self.goal else self.there.theta
+
+    def arrival_index(self, pose: Pose3) -> int:
+        """The roadmap index of ``arrival(pose)``; ``there``'s if no region covers it."""
+        region = self.arrival(pose)
+        return self.there.index if region is None else region.index
