@@ -276,7 +276,9 @@ def _try_edge(search: _Search, i: int, j: int, goal: bool,
                 regions[i], regions[j], goal, siblings)
     x, y, theta = (float(v) for v in search.trajectory.poses[-1])
     current = (x, y, theta)
-    tries = EdgeTries(edge, current, search.rng)
+    t0 = time.perf_counter()
+    tries = EdgeTries(edge, current, search.rng)  # makes the deterministic motions
+    search.motion_time += time.perf_counter() - t0
     length = len(search.trajectory)
     for attempt in range(search.options.max_samples):
         search.remaining()
