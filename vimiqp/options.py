@@ -42,7 +42,7 @@ NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", 
                 "weight_margin")
 FLAGS = ("pivot_samples", "pivot_first", "land_samples", "ground_samples", "every_proposal",
          "exact_polish", "incremental", "finger_sweeps", "screen_knots", "qp_by_cutting_planes",
-         "plan_cost")
+         "plan_cost", "whole_motion_retry")
 MAX_TIME_SCALE = 64.0  # a motion's knots per leg at most this many times the paced number
 
 @dataclass(frozen=True)
@@ -115,6 +115,10 @@ class PlannerOptions:
     successor_order: str = "value"  # "value" (Sec. IV-A.3) or "random" (an ablation)
     dwell_steps: int = 3  # rest steps before a motion on every other try (regrasping)
     chunk_steps: int = 6  # new steps per contact optimisation call in incremental mode
+    # a motion whose later chunk fails: solved once more in one call (search/windows.py).
+    # Off: it bought no paper task at 60 s and cost the corridor (its whole-motion calls
+    # ran 4-18 s), docs/performance.md, "The whole motion in one call"
+    whole_motion_retry: bool = False
     mip_node_limit: int = 500  # HiGHS branch-and-bound nodes per MILP solve (work, not s)
 
     def __post_init__(self) -> None:

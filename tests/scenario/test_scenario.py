@@ -152,6 +152,9 @@ def test_planner_block_maps_to_options_in_radians():
     assert parse_scenario(text + "  ground_samples: true\n", "p.yaml").planner.ground_samples
     assert options.pivot_first  # a resting object's turn pivots first (issue #17)
     assert not parse_scenario(text + "  pivot_first: false\n", "p.yaml").planner.pivot_first
+    assert not options.whole_motion_retry  # measured off (issue #17)
+    assert parse_scenario(text + "  whole_motion_retry: true\n",
+                          "p.yaml").planner.whole_motion_retry
 
 
 def test_obstacles_inside_the_boundary_are_kept_counter_clockwise():

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import vimiqp.search.forward as forward
+import vimiqp.search.windows as windows
 from vimiqp.contact import CtoResult
 from vimiqp.scenario import Environment, Fingers, ObjectShape, Pose, Scenario
 from vimiqp.search.forward import plan_contacts
@@ -35,7 +35,7 @@ def test_lifting_ten_kg_with_two_10_N_fingers_is_infeasible_at_leg_0() -> None:
 
 
 def test_a_spent_work_budget_is_exhausted(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(forward, "solve_cto", lambda *a, **k: CtoResult("work_limit", None))
+    monkeypatch.setattr(windows, "solve_cto", lambda *a, **k: CtoResult("work_limit", None))
     result = plan_contacts(_square(0.1), _lift(), final_cost=False)
     assert result.status == "exhausted", result.message
     assert result.message.startswith("leg 0 ") and "work_limit" in result.message

@@ -32,7 +32,7 @@ def test_odd_tries_rest_first_and_rejected_tries_leave_no_trace(monkeypatch, roa
                                                                 ) -> None:
     scenario = square_scenario()
     options = scenario.planner.with_overrides(max_samples=6, dwell_steps=dwell)
-    search = forward._Search(scenario, options, roadmap, value_iteration(roadmap),
+    search = forward.Search(scenario, options, roadmap, value_iteration(roadmap),
                              np.random.default_rng(0), math.inf, None,
                              free=free_space(scenario.environment))
     start = (0.0, 0.1, 0.0)
@@ -42,11 +42,11 @@ def test_odd_tries_rest_first_and_rejected_tries_leave_no_trace(monkeypatch, roa
              if roadmap.regions[n].slice_index != roadmap.regions[i].slice_index)
     seen: list[np.ndarray] = []
 
-    def reject(search_: forward._Search, length: int, goal: bool) -> bool:
+    def reject(search_: forward.Search, length: int, goal: bool) -> bool:
         seen.append(search_.trajectory.array()[length:].copy())
         return False
 
-    monkeypatch.setattr(forward, "_check_contacts", reject)
+    monkeypatch.setattr(forward, "check_contacts", reject)
     assert not forward._try_edge(search, i, j, goal=False)
     assert len(search.trajectory) == 1 and search.samples_tried == 6
 
@@ -85,17 +85,17 @@ def test_a_pivot_that_ends_in_a_sibling_region_moves_the_search_there(monkeypatc
                       start_region=0, goal_region=1, rotation_scale=0.1)
     values = RoadmapValues(np.array([1.0, 0.0, 0.5]), 2, True, "")
     options = scenario.planner.with_overrides(pivot_first=True, land_samples=False)
-    search = forward._Search(scenario, options, roadmap, values, np.random.default_rng(0),
+    search = forward.Search(scenario, options, roadmap, values, np.random.default_rng(0),
                              math.inf, None, free=free_space(scenario.environment))
     search.trajectory.extend(np.array([(0.0, 0.1, 0.0)]))
     shape = np.asarray(scenario.object.vertices, dtype=float)
     seen: list[int] = []
 
-    def on_the_floor(search_: forward._Search, length: int, goal: bool) -> bool:
+    def on_the_floor(search_: forward.Search, length: int, goal: bool) -> bool:
         seen.append(len(search_.trajectory) - length)
         return bool(to_world(shape, tuple(search_.trajectory.poses[-1]))[:, 1].min() < 1e-6)
 
-    monkeypatch.setattr(forward, "_check_contacts", on_the_floor)
+    monkeypatch.setattr(forward, "check_contacts", on_the_floor)
     stack = [forward._Frame(0, 1)]
     frame = forward._expand(search, stack)
     assert frame is not None and frame.region == 2 and stack[0].tried == {1, 2}

@@ -12,14 +12,11 @@ from __future__ import annotations
 
 import logging
 import time
-from collections import Counter
-from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
-from vimiqp.contact import CtoResult, build_problem, solve_cto
+from vimiqp.contact import CtoResult
 from vimiqp.geometry.collision import free_space
 from vimiqp.geometry.surfaces import settle_poses, world_surfaces
 from vimiqp.motion.proposals import Edge, EdgeTries, paced_for_fingers, regrasp_steps
@@ -27,27 +24,21 @@ from vimiqp.options import PlannerOptions
 from vimiqp.planfile import FinalCto, Plan, PlanStats, RoadmapStats, SearchStats
 from vimiqp.roadmap import (
     Region,
-    Roadmap,
-    RoadmapValues,
     build_roadmap,
     slice_neighbours,
     successors_by_value,
     value_iteration,
 )
 from vimiqp.scenario import Scenario
-from vimiqp.search.exactness import exact_enough, torque_scale
-from vimiqp.search.plan_cost import PlanCost, optimise_plan_cost
+from vimiqp.search.plan_cost import optimise_plan_cost
 from vimiqp.search.proofs import disprove
-from vimiqp.search.screening import SCREENED_OUT, ScreenTally, screened
-from vimiqp.search.trajectory import Trajectory, plan_from_trajectory
+from vimiqp.search.screening import SCREENED_OUT, screened
+from vimiqp.search.state import OutOfTime, Progress, Search
+from vimiqp.search.trajectory import plan_from_trajectory
 from vimiqp.search.verdicts import exhausted_message, leg_verdict, rejections
+from vimiqp.search.windows import check_contacts
 
 log = logging.getLogger(__name__)
-Progress = Callable[[dict[str, Any]], None]
-
-
-class _OutOfTime(Exception):
-    """Raised inside the search when the time limit is reached (caught in ``plan``)."""
 
 
 @dataclass
@@ -57,51 +48,6 @@ class _Frame:
     region: int
     length: int
     tried: set[int] = field(default_factory=set)
-
-
-@dataclass
-class _Search:
-    """Mutable bookkeeping of one search (local to ``plan``; ``plan_contacts`` uses its
-    contact level alone, without a roadmap)."""
-
-    scenario: Scenario
-    options: PlannerOptions
-    roadmap: Roadmap | None
-    values: RoadmapValues | None
-    rng: np.random.Generator
-    deadline: float
-    progress: Progress | None
-    free: Any = None
-    trajectory: Trajectory = field(default_factory=Trajectory)
-    # Failed edges, keyed by the region path that reached them: an edge that failed from
-    # one arrival (pose, contacts) may work from another, so it is only dead on that path.
-    dead: set[tuple[tuple[int, ...], int]] = field(default_factory=set)
-    failures: Counter[str] = field(default_factory=Counter)
-    cto_calls: int = 0
-    cto_build: float = 0.0
-    cto_solve: float = 0.0
-    motion_time: float = 0.0
-    nodes_explored: int = 0
-    edges_tried: int = 0
-    samples_tried: int = 0
-    final: CtoResult | None = None
-    whole: PlanCost | None = None  # the final cost over the whole plan
-    windows_kept: int = 0
-    windows_polished: int = 0
-    worst_torque: float | None = None  # of m g R, over the kept windows
-    last_status: str = ""  # how the last rejected contact call ended (plan_contacts)
-    screen: ScreenTally = field(default_factory=ScreenTally)  # the quasi-static screen
-
-    def graph(self) -> tuple[Roadmap, RoadmapValues]:
-        """The roadmap and its values (only the forward pass asks, and ``plan`` sets them)."""
-        assert self.roadmap is not None and self.values is not None
-        return self.roadmap, self.values
-
-    def remaining(self) -> float:
-        left = self.deadline - time.perf_counter()
-        if left <= 0:
-            raise _OutOfTime
-        return left
 
 
 def plan(scenario: Scenario, options: PlannerOptions | None = None,
@@ -130,7 +76,7 @@ def plan(scenario: Scenario, options: PlannerOptions | None = None,
         stats = PlanStats(planning_time_s=time.perf_counter() - start, roadmap=roadmap_stats)
         return plan_from_trajectory(scenario, None, "no_path", "roadmap: " + values.message,
                                     stats, ())
-    search = _Search(scenario, options, roadmap, values, rng,
+    search = Search(scenario, options, roadmap, values, rng,
                      deadline, progress, free=free_space(scenario.environment))
     search.trajectory.extend(np.array([scenario.start.as_tuple()]))
     status, message, path = _run(search)
@@ -154,7 +100,7 @@ def plan_contacts(scenario: Scenario, legs: list[np.ndarray],
     no proof), or timeout."""
     options = options or scenario.planner
     start = time.perf_counter()
-    search = _Search(scenario, options, None, None,
+    search = Search(scenario, options, None, None,
                      np.random.default_rng(options.seed), start + options.time_limit, None,
                      free=free_space(scenario.environment))
     search.trajectory.extend(np.array([scenario.start.as_tuple()]))
@@ -167,18 +113,18 @@ def plan_contacts(scenario: Scenario, legs: list[np.ndarray],
             poses = settle_poses(scenario.object, np.asarray(leg, dtype=float).reshape(-1, 3),
                                  surfaces, options.contact_snap, keep_last=k == len(legs) - 1)
             search.trajectory.extend(poses)
-            if not _check_contacts(search, length, goal=final_cost and k == len(legs) - 1):
+            if not check_contacts(search, length, goal=final_cost and k == len(legs) - 1):
                 status, message = leg_verdict(search.last_status, k, length)
                 break
         if status == "solved" and final_cost:
             status, message = _whole_plan_cost(search)
-    except _OutOfTime:
+    except OutOfTime:
         status, message = "timeout", f"time limit of {options.time_limit:g} s reached"
     stats = _search_stats(search, time.perf_counter() - start)
     return plan_from_trajectory(scenario, search.trajectory, status, message, stats, ())
 
 
-def _whole_plan_cost(search: _Search) -> tuple[str, str]:
+def _whole_plan_cost(search: Search) -> tuple[str, str]:
     """The final cost over every step of the solved plan (``plan_cost``): solved, or
     timeout if the clock ends it (it never decides what is kept)."""
     if not search.options.plan_cost:
@@ -195,7 +141,7 @@ def _whole_plan_cost(search: _Search) -> tuple[str, str]:
     return "solved", ""
 
 
-def _run(search: _Search) -> tuple[str, str, tuple[int, ...]]:
+def _run(search: Search) -> tuple[str, str, tuple[int, ...]]:
     """The forward pass; returns (status, message, region path)."""
     roadmap, _ = search.graph()
     stack = [_Frame(roadmap.start_region, 1)]
@@ -210,7 +156,7 @@ def _run(search: _Search) -> tuple[str, str, tuple[int, ...]]:
                 _backtrack(search, stack)
             else:
                 stack.append(nxt)
-    except _OutOfTime:
+    except OutOfTime:
         return "timeout", f"time limit of {search.options.time_limit:g} s reached; " + \
             _explored(search), tuple(f.region for f in stack)
     return "exhausted", exhausted_message(search.edges_tried, search.samples_tried,
@@ -218,12 +164,12 @@ def _run(search: _Search) -> tuple[str, str, tuple[int, ...]]:
                                           search.options.max_samples), ()
 
 
-def _explored(search: _Search) -> str:
+def _explored(search: Search) -> str:
     return (f"tried {search.edges_tried} edges and {search.samples_tried} sampled motions "
             f"(rejected by {rejections(search.failures)})")
 
 
-def _expand(search: _Search, stack: list[_Frame]) -> _Frame | None:
+def _expand(search: Search, stack: list[_Frame]) -> _Frame | None:
     """Try the successors of the top region by increasing value; the first that gets a
     feasible motion becomes the next frame."""
     frame = stack[-1]
@@ -252,7 +198,7 @@ def _expand(search: _Search, stack: list[_Frame]) -> _Frame | None:
     return None
 
 
-def _backtrack(search: _Search, stack: list[_Frame]) -> None:
+def _backtrack(search: Search, stack: list[_Frame]) -> None:
     """Pop the region and its motion; the parent goes on with its other successors."""
     frame = stack.pop()
     if stack:
@@ -261,12 +207,12 @@ def _backtrack(search: _Search, stack: list[_Frame]) -> None:
     log.debug("backtrack from region %d", frame.region)
 
 
-def _reach_goal(search: _Search, frame: _Frame) -> bool:
+def _reach_goal(search: Search, frame: _Frame) -> bool:
     """The final motion to the exact goal pose, with the quadratic cost."""
     return _try_edge(search, frame.region, frame.region, goal=True) is not None
 
 
-def _try_edge(search: _Search, i: int, j: int, goal: bool,
+def _try_edge(search: Search, i: int, j: int, goal: bool,
               siblings: tuple[Region, ...] = ()) -> int | None:
     """Sample motions from the current pose into region j (or to the goal) until one
     passes the contact optimisation; append it to the trajectory and return the region
@@ -298,7 +244,7 @@ def _try_edge(search: _Search, i: int, j: int, goal: bool,
             search.failures[SCREENED_OUT] += 1
             continue
         search.trajectory.extend(np.array([current] * dwell + list(motion.poses)))
-        if _check_contacts(search, length, goal):
+        if check_contacts(search, length, goal):
             arrived = j if goal else edge.arrival_index(motion.target)
             _report(search, i, arrived, attempt)
             return arrived
@@ -306,80 +252,7 @@ def _try_edge(search: _Search, i: int, j: int, goal: bool,
     return None
 
 
-def _check_contacts(search: _Search, length: int, goal: bool) -> bool:
-    """CTO over the new knots (and, incrementally, a window of recent steps), in chunks."""
-    o = search.options
-    goal = goal and not o.plan_cost  # else the whole plan's cost follows the search
-    total = len(search.trajectory)
-    first = max(0, length - o.window)
-    if not o.incremental:
-        return _solve_range(search, 0, total, goal)
-    chunk = max(o.chunk_steps, 1)
-    stop = min(total, length + chunk)
-    ok = _solve_chunk(search, first, length, stop, goal and stop == total)
-    while ok and stop < total:
-        first, stop = stop, min(total, stop + chunk)
-        ok = _solve_chunk(search, first, first, stop, goal and stop == total)
-    return ok
-
-
-def _solve_chunk(search: _Search, first: int, fixed_end: int, stop: int, cost: bool) -> bool:
-    """Solve steps first..stop-1; if that fails, retry once with ``wide_window`` steps
-    before ``fixed_end`` freed: the steps already solved may have ended their contacts
-    badly for what follows (a chunk does not see the next one)."""
-    o = search.options
-    if _solve_range(search, first, stop, cost):
-        return True
-    wide = max(0, fixed_end - o.wide_window)
-    if wide >= first or o.wide_window <= o.window:
-        return False  # the wider window would free no step that this one did not
-    return _solve_range(search, wide, stop, cost)
-
-
-def _solve_range(search: _Search, first: int, stop: int, cost: bool) -> bool:
-    """Solve steps first..stop-1 with the earlier steps fixed; store the solution."""
-    o = search.options
-    offset = max(0, first - 2)
-    poses = search.trajectory.array()[offset:stop]
-    boundary = search.trajectory.boundary(first)
-    problem = build_problem(search.scenario, poses, o, first_step=first - offset,
-                            boundary=boundary, with_cost=cost)
-    result = solve_cto(problem, search.remaining(), o.solver)
-    search.cto_calls += 1
-    log.debug("contact optimisation of steps %d..%d: %s in %.2f s", first, stop - 1,
-              result.status, result.build_time + result.solve_time)
-    search.cto_build += result.build_time
-    search.cto_solve += result.solve_time
-    if result.status == "time_limit":  # the clock ends the whole search, never one motion
-        raise _OutOfTime
-    if result.status == "feasible" and not exact_enough(search.scenario, o, result):
-        if cost:  # the cost polish failed: settle for an exact feasible solution
-            log.debug("final cost solve not exact; solving for feasibility instead")
-            return _solve_range(search, first, stop, cost=False)
-        search.failures["contact optimisation inexact"] += 1
-        search.last_status = "inexact"
-        return False
-    if result.status != "feasible" or result.solution is None:
-        search.failures["contact optimisation " + result.status] += 1
-        search.last_status = result.status
-        return False
-    search.trajectory.store(problem, result.solution, offset)
-    _count_window(search, result)
-    if cost:
-        search.final = result
-    return True
-
-
-def _count_window(search: _Search, result: CtoResult) -> None:
-    """The kept window's figures for the plan's stats."""
-    search.windows_kept += 1
-    search.windows_polished += int(result.polished)
-    residual = (result.torque_residual or 0.0) / torque_scale(search.scenario)
-    search.worst_torque = residual if search.worst_torque is None \
-        else max(search.worst_torque, residual)
-
-
-def _report(search: _Search, i: int, j: int, attempt: int) -> None:
+def _report(search: Search, i: int, j: int, attempt: int) -> None:
     log.debug("edge %d -> %d: motion %d accepted (%d steps)", i, j, attempt,
               len(search.trajectory))
     if search.progress is not None:
@@ -387,7 +260,7 @@ def _report(search: _Search, i: int, j: int, attempt: int) -> None:
                          "edges_tried": search.edges_tried, "cto_calls": search.cto_calls})
 
 
-def _search_stats(search: _Search, elapsed: float,
+def _search_stats(search: Search, elapsed: float,
                   roadmap: RoadmapStats | None = None) -> PlanStats:
     """The plan's stats after a search that took ``elapsed`` seconds in all."""
     counts = SearchStats(

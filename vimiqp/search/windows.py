@@ -1,0 +1,95 @@
+"""The contact level's calls for one sampled motion (paper Sec. IV-C), incremental by
+default (docs/design.md, "Incremental contact optimisation"): the new knots in chunks of
+``chunk_steps``, each with a window of the steps before it freed, a wider window on a
+retry, and the whole motion once more when a later chunk fails. Every solution found is
+stored in the search's trajectory; a rejection is counted by its reason."""
+
+from __future__ import annotations
+
+import logging
+
+from vimiqp.contact import CtoResult, build_problem, solve_cto
+from vimiqp.search.exactness import exact_enough, torque_scale
+from vimiqp.search.state import OutOfTime, Search
+
+log = logging.getLogger(__name__)
+
+
+def check_contacts(search: Search, length: int, goal: bool) -> bool:
+    """CTO over the new knots (and, incrementally, a window of recent steps), in chunks;
+    with ``whole_motion_retry``, a motion whose later chunk fails is solved once more in
+    one call, from ``wide_window`` steps before it to its end."""
+    o = search.options
+    goal = goal and not o.plan_cost  # else the whole plan's cost follows the search
+    total = len(search.trajectory)
+    first = max(0, length - o.window)
+    if not o.incremental:
+        return _solve_range(search, 0, total, goal)
+    chunk = max(o.chunk_steps, 1)
+    stop = min(total, length + chunk)
+    ok = _solve_chunk(search, first, length, stop, goal and stop == total)
+    while ok and stop < total:
+        first, stop = stop, min(total, stop + chunk)
+        ok = _solve_chunk(search, first, first, stop, goal and stop == total)
+    if not ok and stop > length + chunk and o.whole_motion_retry:
+        # The earlier chunks, solved without seeing this one, may have chosen contacts it
+        # cannot continue: a thin block laid down about its corner needs its squeeze from
+        # the turn's start (docs/design.md). One call over the whole motion sees every knot.
+        return _solve_range(search, max(0, length - o.wide_window), total, goal)
+    return ok
+
+
+def _solve_chunk(search: Search, first: int, fixed_end: int, stop: int, cost: bool) -> bool:
+    """Solve steps first..stop-1; if that fails, retry once with ``wide_window`` steps
+    before ``fixed_end`` freed: the steps already solved may have ended their contacts
+    badly for what follows (a chunk does not see the next one)."""
+    o = search.options
+    if _solve_range(search, first, stop, cost):
+        return True
+    wide = max(0, fixed_end - o.wide_window)
+    if wide >= first or o.wide_window <= o.window:
+        return False  # the wider window would free no step that this one did not
+    return _solve_range(search, wide, stop, cost)
+
+
+def _solve_range(search: Search, first: int, stop: int, cost: bool) -> bool:
+    """Solve steps first..stop-1 with the earlier steps fixed; store the solution."""
+    o = search.options
+    offset = max(0, first - 2)
+    poses = search.trajectory.array()[offset:stop]
+    boundary = search.trajectory.boundary(first)
+    problem = build_problem(search.scenario, poses, o, first_step=first - offset,
+                            boundary=boundary, with_cost=cost)
+    result = solve_cto(problem, search.remaining(), o.solver)
+    search.cto_calls += 1
+    log.debug("contact optimisation of steps %d..%d: %s in %.2f s", first, stop - 1,
+              result.status, result.build_time + result.solve_time)
+    search.cto_build += result.build_time
+    search.cto_solve += result.solve_time
+    if result.status == "time_limit":  # the clock ends the whole search, never one motion
+        raise OutOfTime
+    if result.status == "feasible" and not exact_enough(search.scenario, o, result):
+        if cost:  # the cost polish failed: settle for an exact feasible solution
+            log.debug("final cost solve not exact; solving for feasibility instead")
+            return _solve_range(search, first, stop, cost=False)
+        search.failures["contact optimisation inexact"] += 1
+        search.last_status = "inexact"
+        return False
+    if result.status != "feasible" or result.solution is None:
+        search.failures["contact optimisation " + result.status] += 1
+        search.last_status = result.status
+        return False
+    search.trajectory.store(problem, result.solution, offset)
+    _count_window(search, result)
+    if cost:
+        search.final = result
+    return True
+
+
+def _count_window(search: Search, result: CtoResult) -> None:
+    """The kept window's figures for the plan's stats."""
+    search.windows_kept += 1
+    search.windows_polished += int(result.polished)
+    residual = (result.torque_residual or 0.0) / torque_scale(search.scenario)
+    search.worst_torque = residual if search.worst_torque is None \
+        else max(search.worst_torque, residual)
