@@ -5,6 +5,7 @@ instead (issue #17). Positions are body-origin positions (m), world frame."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 from shapely.geometry import Point
 from shapely.geometry.base import BaseGeometry
@@ -35,8 +36,17 @@ class Edge:
         """The region, ``there`` first, then a sibling, whose polygon covers the body
         origin of ``pose`` (within 1e-6 m); None if none does."""
         point = Point(pose[0], pose[1])
-        return next((r for r in (self.there, *self.siblings)
-                     if r.polygon.buffer(1e-6).covers(point)), None)
+        return next((r for r, area in self._arrival_areas if area.covers(point)), None)
+
+    @cached_property
+    def _arrival_areas(self) -> tuple[tuple[Region, BaseGeometry], ...]:
+        """``there`` and the siblings, each with its polygon grown by 1e-6 m: buffered
+        once per edge, since every pivot and try-order test asks."""
+        return tuple((r, r.polygon.buffer(1e-6)) for r in (self.there, *self.siblings))
+
+    def turns_from(self, pose: Pose3) -> bool:
+        """Whether the edge turns an object at ``pose`` (its orientation is not ``theta``)."""
+        return abs(self.theta - pose[2]) > 1e-9
 
     @property
     def theta(self) -> float:

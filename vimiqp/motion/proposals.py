@@ -166,7 +166,7 @@ def _try_order(edge: Edge, current: Pose3) -> tuple[str, ...]:
     if not edge.options.pivot_samples:
         return ("straight",)
     sagittal = edge.scenario.plane == "sagittal"
-    turning = abs(edge.theta - current[2]) > 1e-9 and sagittal
+    turning = edge.turns_from(current) and sagittal
     airborne = turning and not contact_vertices(edge.free, edge.scenario.object, current,
                                                 edge.options.contact_snap)
     order: tuple[str, ...] = _AIRBORNE_TRIES if airborne else \
@@ -233,7 +233,7 @@ def _land(edge: Edge, current: Pose3) -> Motion | None:
     down = build_motion(edge.free, scenario.object, current, current, drop, "straight", o)
     if down is None:
         return None
-    if abs(edge.theta - current[2]) > 1e-9:
+    if edge.turns_from(current):
         rest = _pivot_lowest_first(edge, drop)
     else:
         rest = _slide(edge, drop)

@@ -23,7 +23,7 @@ def pivot_first(edge: Edge, current: Pose3, kinds: tuple[str, ...],
     o = edge.options
     straight, pivot = made.get("straight"), made.get("pivot")
     if not (o.pivot_first and pivot is not None and straight is not None
-            and edge.scenario.plane == "sagittal" and abs(edge.theta - current[2]) > 1e-9):
+            and edge.scenario.plane == "sagittal" and edge.turns_from(current)):
         return kinds
     free, shape = edge.free, edge.scenario.object
     if not contact_vertices(free, shape, current, o.contact_snap) or \
