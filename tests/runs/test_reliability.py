@@ -7,8 +7,10 @@ send SIGINT to the whole group, as a terminal's Ctrl-C does (workers included).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
+import multiprocessing
 import os
 import signal
 import subprocess
@@ -27,6 +29,7 @@ from tests.scenes import BOX_TEXT, SQUARE_TEXT
 from vimiqp.cli.main import cli
 from vimiqp.geometry.polygons import centroid, counter_clockwise
 from vimiqp.planfile import STATUSES
+from vimiqp.runs.batch import _sigint_blocked
 from vimiqp.scenario import Environment, Fingers, ObjectShape, Pose, Scenario
 from vimiqp.search.forward import plan
 from vimiqp.verify import verify_plan
@@ -76,6 +79,30 @@ def test_ctrl_c_during_plan_exits_130_and_writes_nothing(tmp_path: Path) -> None
     assert "Traceback" not in done.stderr
     assert done.stderr.strip().splitlines()[-1] == "vimiqp: interrupted"
     assert _files(tmp_path) == []  # no plan.json, no picture, no temporary file
+
+
+@pytest.mark.parametrize("blocked", [True, False])
+def test_a_ctrl_c_while_a_worker_still_starts_reaches_it_only_unblocked(blocked: bool) -> None:
+    """A spawned process started under ``_sigint_blocked`` ignores SIGINT from its first
+    instruction, before Python could ignore it (seen on a slow machine: a batch worker's
+    KeyboardInterrupt traceback after Ctrl-C); started without it, the same Ctrl-C ends
+    the process. And a Ctrl-C of this process inside the block reaches it after."""
+    ctx = multiprocessing.get_context("spawn")
+    child = ctx.Process(target=time.sleep, args=(1.0,))
+    with _sigint_blocked() if blocked else contextlib.nullcontext():
+        child.start()
+    os.kill(child.pid, signal.SIGINT)  # at once: the child is still starting
+    child.join(60)
+    assert (child.exitcode == 0) is blocked, child.exitcode
+
+
+def test_a_ctrl_c_inside_the_block_is_raised_when_it_ends() -> None:
+    with pytest.raises(KeyboardInterrupt):
+        with _sigint_blocked():
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.2)  # held: nothing is raised here
+            held = True
+    assert held
 
 
 @pytest.mark.slow

@@ -20,9 +20,10 @@ import signal
 import threading
 import time
 import traceback
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NoReturn, Protocol
@@ -258,14 +259,17 @@ def _run_pool(items: list[tuple[int, BatchJob]], workers: int, on_event: OnEvent
     """Run ``items`` in one pool, filling ``rows``; return the items lost to a dead worker."""
     ctx = multiprocessing.get_context("spawn")  # no forked copies of solver state
     lost: list[tuple[int, BatchJob]] = []
-    with ctx.Manager() as manager:  # the manager process ignores SIGINT itself
+    with _sigint_blocked():
+        manager = ctx.Manager()
+    with manager:  # the manager process ignores SIGINT itself
         events = manager.Queue()
         executor = ProcessPoolExecutor(max_workers=max(1, min(workers, len(items))),
                                        mp_context=ctx, initializer=_init_worker,
                                        initargs=(logging.getLogger().getEffectiveLevel(),))
         try:
-            futures = {executor.submit(_run_in_worker, work, job, _Tagged(events, i)): (i, job)
-                       for i, job in items}
+            with _sigint_blocked():  # the workers start as the jobs are submitted
+                futures = {executor.submit(_run_in_worker, work, job, _Tagged(events, i)):
+                           (i, job) for i, job in items}
             pending: set[Future[BatchRow | Delivery]] = set(futures)
             while pending:
                 done, pending = wait(pending, timeout=0.25, return_when=FIRST_COMPLETED)
@@ -285,6 +289,28 @@ def _run_pool(items: list[tuple[int, BatchJob]], workers: int, on_event: OnEvent
             raise
         executor.shutdown(wait=True)
     return lost
+
+
+@contextmanager
+def _sigint_blocked() -> Iterator[None]:
+    """Ignore SIGINT while this thread starts processes, and hold it here meanwhile.
+
+    A spawned process inherits an ignored SIGINT (not the signal mask, which it starts
+    with cleared), so a Ctrl-C that reaches it while it still imports (seconds on a slow
+    or loaded machine, before ``_init_worker`` ignores SIGINT itself) is ignored: without
+    this, such a worker printed a KeyboardInterrupt traceback. This thread blocks SIGINT
+    first, so a Ctrl-C of that moment stays pending and reaches the restored handler when
+    the block ends (unless another thread of this process took it meanwhile)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    handler = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, handler)
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
 
 
 def _collect(future: Future[BatchRow | Delivery], job: BatchJob) -> BatchRow | None:
@@ -350,7 +376,7 @@ def _init_worker(log_level: int) -> None:
     # makes at import is a named semaphore owned by the resource tracker, which warns about
     # a "leak" when a worker stuck in a solver has to be killed; unnamed locks cannot leak.
     multiprocessing.set_start_method("fork", force=True)
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # as it started (_sigint_blocked)
     signal.signal(signal.SIGTERM, _exit_now)
     logging.basicConfig(level=max(log_level, logging.WARNING),
                         format="%(processName)s %(name)s: %(message)s")
