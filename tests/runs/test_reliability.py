@@ -42,15 +42,20 @@ VIMIQP = Path(sys.executable).with_name("vimiqp")
 HARD = ROOT / "scenarios" / "t-unpeg.yaml"
 
 
-def _interrupt(args: list[str], after_s: float) -> subprocess.CompletedProcess[str]:
-    """Run ``vimiqp ARGS``, send SIGINT to its process group after ``after_s`` seconds."""
+def _interrupt(args: list[str], after_s: float, terminate: bool = False
+               ) -> subprocess.CompletedProcess[str]:
+    """Run ``vimiqp ARGS``, send SIGINT to its process group after ``after_s`` seconds
+    (Ctrl-C), or with ``terminate`` SIGTERM to the command's process alone (``kill``)."""
     proc = subprocess.Popen(
         [str(VIMIQP), *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
         start_new_session=True, cwd=ROOT,
         # a shell without job control starts background jobs with SIGINT ignored
         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     time.sleep(after_s)
-    os.killpg(proc.pid, signal.SIGINT)
+    if terminate:
+        os.kill(proc.pid, signal.SIGTERM)
+    else:
+        os.killpg(proc.pid, signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     _wait_group_gone(proc.pid)
     return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
@@ -114,6 +119,23 @@ def test_ctrl_c_during_batch_stops_workers_and_writes_no_summary(tmp_path: Path)
     assert "Traceback" not in done.stderr and "leaked" not in done.stderr
     assert done.stderr.strip().splitlines()[-1] == "vimiqp: interrupted"
     assert _files(tmp_path) == []  # the workers are gone (checked above) and left nothing
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("command", ["plan", "batch"])
+def test_sigterm_to_the_command_alone_ends_it_and_its_workers(tmp_path: Path,
+                                                              command: str) -> None:
+    """``kill PID`` (or ``timeout``) of the command only: it ends as Ctrl-C does, exit 143,
+    no file left, and no batch worker goes on planning as an orphan (they did: SIGTERM
+    ended the command at once, and its spawned workers kept planning)."""
+    files = [str(HARD)] if command == "plan" else [str(HARD), str(ROOT / "scenarios" / "peg.yaml")]
+    extra = [] if command == "plan" else ["--jobs", "2"]
+    done = _interrupt([command, *files, *extra, "--out", str(tmp_path)], after_s=8.0,
+                      terminate=True)
+    assert done.returncode == 143, done.stderr
+    assert "Traceback" not in done.stderr and "leaked" not in done.stderr
+    assert done.stderr.strip().splitlines()[-1] == "vimiqp: terminated"
+    assert _files(tmp_path) == []
 
 
 @pytest.mark.slow

@@ -24,6 +24,7 @@ EXIT_OK = 0
 EXIT_NO_PLAN = 1  # also: verification failed
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
+EXIT_TERMINATED = 128 + signal.SIGTERM  # 143, as a shell reports a process SIGTERM ended
 
 F = TypeVar("F", bound=Callable[..., Any])
 PLAN_FILES = ("plan.json", "plan.png", "plan.gif")  # what plan and contacts write in OUT/NAME
@@ -89,13 +90,22 @@ def reports_errors(func: F) -> F:
                  EXIT_BAD_INPUT)
         except KeyboardInterrupt:
             fail("interrupted", EXIT_INTERRUPTED)
+        except Terminated:
+            fail("terminated", EXIT_TERMINATED)
 
     return wrapper  # type: ignore[return-value]
 
 
+class Terminated(BaseException):
+    """SIGTERM reached the command (``kill``, ``timeout``, a scheduler): unwinds it as
+    Ctrl-C does, so a batch stops its workers and no partial file is left. A
+    BaseException, so that no ``except Exception`` on the way catches it."""
+
+
 def _watch_interrupts() -> threading.Event:
-    """Note every SIGINT (then raise KeyboardInterrupt as usual): the command's edge is
-    the one place that may hold this process-wide fact."""
+    """Note every SIGINT (then raise KeyboardInterrupt as usual) and SIGTERM (then raise
+    ``Terminated``): the command's edge is the one place that may hold this process-wide
+    fact."""
     seen = threading.Event()
     if threading.current_thread() is not threading.main_thread():
         return seen
@@ -104,7 +114,14 @@ def _watch_interrupts() -> threading.Event:
         seen.set()
         signal.default_int_handler(signum, frame)
 
+    def on_sigterm(signum: int, frame: Any) -> None:
+        # Without this, SIGTERM ended the process at once: a batch's spawned workers
+        # went on planning as orphans, and a file being written stayed half-written.
+        seen.set()
+        raise Terminated
+
     signal.signal(signal.SIGINT, on_sigint)
+    signal.signal(signal.SIGTERM, on_sigterm)
     return seen
 
 
