@@ -118,7 +118,8 @@ def summary(result: Plan, path: Path, verified: bool) -> str:
         f"  steps {len(result.steps)}, region path {len(result.node_path)}, "
         f"contact calls {search.cto_calls}, final gap "
         + ("-" if gap is None else f"{gap:.2e}") + _cost(search.final_cto),
-        f"  verify: {'pass' if verified else 'FAIL'}",
+        f"  verify: {'pass' if verified else 'FAIL'}"
+        + ("" if result.steps else " (the plan has no steps: only its file was checked)"),
         f"  plan: {path}",
     ]
     if result.status != "solved":
