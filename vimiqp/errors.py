@@ -7,6 +7,12 @@ Infeasible problems and time limits are *results*, never exceptions.
 from __future__ import annotations
 
 
+class Terminated(BaseException):
+    """SIGTERM reached a command (``kill``, ``timeout``, a scheduler) or a busy batch
+    worker (its pool stopping): unwinds the stack as Ctrl-C does, so no partial file is
+    left. Not an error and not an ``Exception``, so that nothing on the way catches it."""
+
+
 class VimiqpError(Exception):
     """Base class of every error vimiqp raises on purpose."""
 

@@ -17,7 +17,14 @@ import click
 from rich.console import Console
 from rich.logging import RichHandler
 
-from vimiqp.errors import OutputError, PlanFileError, ScenarioError, SolverError, VimiqpError
+from vimiqp.errors import (
+    OutputError,
+    PlanFileError,
+    ScenarioError,
+    SolverError,
+    Terminated,
+    VimiqpError,
+)
 from vimiqp.options import MAX_SEED, MAX_TIME_LIMIT
 
 EXIT_OK = 0
@@ -94,12 +101,6 @@ def reports_errors(func: F) -> F:
             fail("terminated", EXIT_TERMINATED)
 
     return wrapper  # type: ignore[return-value]
-
-
-class Terminated(BaseException):
-    """SIGTERM reached the command (``kill``, ``timeout``, a scheduler): unwinds it as
-    Ctrl-C does, so a batch stops its workers and no partial file is left. A
-    BaseException, so that no ``except Exception`` on the way catches it."""
 
 
 def _watch_interrupts() -> threading.Event:

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NoReturn, Protocol
 
-from vimiqp.errors import ScenarioError, VimiqpError
+from vimiqp.errors import ScenarioError, Terminated, VimiqpError
 from vimiqp.options import PlannerOptions
 from vimiqp.planfile import FinalCto, SearchStats
 from vimiqp.runs.pipeline import PlanOutcome, plan_to_folder
@@ -366,10 +366,6 @@ def _stop_workers(executor: ProcessPoolExecutor) -> None:
     executor.shutdown(wait=True, cancel_futures=True)
 
 
-class _Terminated(BaseException):
-    """SIGTERM in a busy worker: unwinds the stack (not an Exception, so nothing catches it)."""
-
-
 def _init_worker(log_level: int) -> None:
     """Worker set-up: Ctrl-C is the parent's to handle; SIGTERM ends an idle worker."""
     # A worker starts no processes. Under the spawn default, the multiprocessing lock pyomo
@@ -400,7 +396,7 @@ def _leave(code: int) -> NoReturn:
 def _raise_terminated(signum: int, frame: Any) -> None:
     logging.disable(logging.CRITICAL)  # libraries log their unwinding; the worker is ending
     threading.excepthook = lambda args: None  # and their threads fail (pyomo's tee readers)
-    raise _Terminated
+    raise Terminated
 
 
 def _run_in_worker(work: Work, job: BatchJob, events: Any) -> BatchRow | Delivery:
@@ -408,7 +404,7 @@ def _run_in_worker(work: Work, job: BatchJob, events: Any) -> BatchRow | Deliver
     try:
         events.put({"file": job.file, "kind": "started"})
         return work(job, events)
-    except _Terminated:
+    except Terminated:
         _leave(128 + signal.SIGTERM)
     finally:
         signal.signal(signal.SIGTERM, _exit_now)
