@@ -26,7 +26,9 @@ from hypothesis import strategies as st
 
 from tests.paths import ROOT
 from tests.scenes import BOX_TEXT, SQUARE_TEXT
+from vimiqp.cli import entry
 from vimiqp.cli.main import cli
+from vimiqp.errors import Terminated
 from vimiqp.geometry.polygons import centroid, counter_clockwise
 from vimiqp.planfile import STATUSES
 from vimiqp.runs.batch import _sigint_blocked
@@ -136,6 +138,52 @@ def test_sigterm_to_the_command_alone_ends_it_and_its_workers(tmp_path: Path,
     assert "Traceback" not in done.stderr and "leaked" not in done.stderr
     assert done.stderr.strip().splitlines()[-1] == "vimiqp: terminated"
     assert _files(tmp_path) == []
+
+
+@pytest.mark.parametrize("terminate", [False, True])
+def test_a_signal_while_the_command_still_imports_gives_its_line(tmp_path: Path,
+                                                                 terminate: bool) -> None:
+    """A Ctrl-C or SIGTERM 0.8 s after start lands in the libraries' imports on a slow
+    machine (about 2 s there) and in the command on a fast one: the same line and status
+    either way, never Python's traceback or a silent death."""
+    done = _interrupt(["plan", str(HARD), "--out", str(tmp_path)], after_s=0.8,
+                      terminate=terminate)
+    assert done.returncode == (143 if terminate else 130), done.stderr
+    assert "Traceback" not in done.stderr
+    assert done.stderr.strip().splitlines()[-1] == (
+        "vimiqp: terminated" if terminate else "vimiqp: interrupted")
+    assert _files(tmp_path) == []
+
+
+class _SignalWhileImporting:
+    """A module finder that raises ``raised`` when ``vimiqp.cli.main`` is imported: the
+    signal's exception as it would surface from the import, whatever the machine's speed."""
+
+    def __init__(self, raised: BaseException) -> None:
+        self.raised = raised
+
+    def find_spec(self, name: str, path: object, target: object = None) -> None:
+        if name == "vimiqp.cli.main":
+            raise self.raised
+
+
+@pytest.mark.parametrize(("raised", "status", "line"), [
+    (KeyboardInterrupt(), 130, "vimiqp: interrupted"),
+    (Terminated(), 143, "vimiqp: terminated"),
+])
+def test_the_entry_answers_a_signal_during_the_import(
+        monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
+        raised: BaseException, status: int, line: str) -> None:
+    monkeypatch.delitem(sys.modules, "vimiqp.cli.main")
+    monkeypatch.setattr(sys, "meta_path", [_SignalWhileImporting(raised), *sys.meta_path])
+    previous = signal.getsignal(signal.SIGTERM)
+    try:
+        with pytest.raises(SystemExit) as exit_:
+            entry.main()
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    assert exit_.value.code == status
+    assert capsys.readouterr().err == line + "\n"
 
 
 @pytest.mark.slow

@@ -17,6 +17,7 @@ import click
 from rich.console import Console
 from rich.logging import RichHandler
 
+from vimiqp.cli.entry import EXIT_INTERRUPTED, EXIT_TERMINATED
 from vimiqp.errors import (
     OutputError,
     PlanFileError,
@@ -30,8 +31,6 @@ from vimiqp.options import MAX_SEED, MAX_TIME_LIMIT
 EXIT_OK = 0
 EXIT_NO_PLAN = 1  # also: verification failed
 EXIT_BAD_INPUT = 2
-EXIT_INTERRUPTED = 130
-EXIT_TERMINATED = 128 + signal.SIGTERM  # 143, as a shell reports a process SIGTERM ended
 
 F = TypeVar("F", bound=Callable[..., Any])
 PLAN_FILES = ("plan.json", "plan.png", "plan.gif")  # what plan and contacts write in OUT/NAME
