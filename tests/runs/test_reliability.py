@@ -15,7 +15,9 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -103,10 +105,24 @@ def test_a_ctrl_c_while_a_worker_still_starts_reaches_it_only_unblocked(blocked:
     assert (child.exitcode == 0) is blocked, child.exitcode
 
 
+@pytest.fixture
+def python_sigint() -> Iterator[None]:
+    """Python's own SIGINT handler (KeyboardInterrupt), whatever the test runner set: a
+    pytest-xdist worker ignores SIGINT."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
+@pytest.mark.usefixtures("python_sigint")
 def test_a_ctrl_c_inside_the_block_is_raised_when_it_ends() -> None:
+    """Sent to the blocking thread itself. A process-wide SIGINT (``os.kill``) may instead
+    go to another thread of the process that does not block it (numpy's BLAS starts
+    some), where it is ignored: this test did that until session 14, and failed run alone
+    while it passed in the whole suite."""
     with pytest.raises(KeyboardInterrupt):
         with _sigint_blocked():
-            os.kill(os.getpid(), signal.SIGINT)
+            signal.pthread_kill(threading.main_thread().ident or 0, signal.SIGINT)
             time.sleep(0.2)  # held: nothing is raised here
             held = True
     assert held
