@@ -28,13 +28,18 @@ upgrade: install
 plan: install
 	$(BIN)/vimiqp plan scenarios/peg.yaml
 
+# Two pytest-xdist workers (the CI machine's two cores), one test file each at a time, so
+# a file's module-scoped fixtures (the regression's six plans) run once.
+TEST_WORKERS ?= 2
+TEST_FLAGS   := -n $(TEST_WORKERS) --dist loadfile
+
 test: install
-	$(BIN)/pytest -q
+	$(BIN)/pytest -q $(TEST_FLAGS)
 
 # The tests not marked slow (@pytest.mark.slow: planning, MILP proofs, subprocesses,
 # pictures, the regression): for a quick check while editing; CI runs `make test`.
 test-fast: install
-	$(BIN)/pytest -q -m "not slow"
+	$(BIN)/pytest -q $(TEST_FLAGS) -m "not slow"
 
 lint: install
 	$(BIN)/ruff check vimiqp tests benchmarks

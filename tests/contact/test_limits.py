@@ -42,6 +42,7 @@ def _spin(steps: int = 10, degrees: float = 20.0) -> np.ndarray:
     return np.array([[0.0, 0.5, math.radians(degrees) * k / (steps - 1)] for k in range(steps)])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("speed", "status"), [(None, "feasible"), (1.0, "infeasible"),
                                                (20.0, "feasible")])
 def test_a_one_metre_finger_jump_needs_the_speed(speed: float | None, status: str) -> None:
@@ -81,6 +82,7 @@ def test_order_keeps_the_fingers_on_their_sides() -> None:
     assert (ordered.positions[0, :, 0] - ordered.positions[1, :, 0]).max() <= 1e-9
 
 
+@pytest.mark.slow
 def test_separation_holds_at_every_step() -> None:
     """Without limits the couple's fingers are 0.2 m apart (one above, one below); with
     separation [0.21, 0.6] they stay further apart, and the turn is still made."""

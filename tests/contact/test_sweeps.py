@@ -39,6 +39,7 @@ def _path_values(P, j: int, t: int, p0: np.ndarray, p1: np.ndarray, s: np.ndarra
     return np.array(out)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("turn", [0.05, math.radians(20)])
 def test_between_samples_a_path_dips_no_more_than_the_bound(turn: float) -> None:
     """For any move inside the finger box, the worst value on a fine grid exceeds the

@@ -104,6 +104,7 @@ def test_supported_means_resting_on_something_below() -> None:
 # --- the try order ---
 
 
+@pytest.mark.slow
 def test_a_turn_in_the_air_tries_to_land_before_the_random_motions() -> None:
     kinds = [_tries(IN_AIR, TURNED).kind(a) for a in range(12)]
     assert kinds == ["support0", "support0", "support1", "support1", "straight", "straight",

@@ -227,6 +227,7 @@ def test_random_tries_pass_through_the_current_region_into_the_next() -> None:
 # --- finger limits (issue #15) ---
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("speed", [0.5, 1.5])
 def test_with_a_finger_speed_no_point_of_the_object_outruns_the_fingers(speed: float) -> None:
     """Every try of a turning edge, paced for fingers of ``speed`` m/s: each vertex of the

@@ -156,6 +156,7 @@ def test_sigterm_to_the_command_alone_ends_it_and_its_workers(tmp_path: Path,
     assert _files(tmp_path) == []
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("terminate", [False, True])
 def test_a_signal_while_the_command_still_imports_gives_its_line(tmp_path: Path,
                                                                  terminate: bool) -> None:

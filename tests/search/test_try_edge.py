@@ -27,6 +27,7 @@ def roadmap() -> Roadmap:
     return build_roadmap(scenario, scenario.planner)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("dwell", [3, 1])
 def test_odd_tries_rest_first_and_rejected_tries_leave_no_trace(monkeypatch, roadmap, dwell
                                                                 ) -> None:

@@ -74,6 +74,7 @@ def test_one_sample_per_edge_is_exhausted_not_infeasible() -> None:
     assert "--max-samples" in msg and "--explore" in msg
 
 
+@pytest.mark.slow
 def test_the_tip_is_solved_with_the_default_budget() -> None:
     result = plan(_tip())
     assert result.status == "solved", result.message
@@ -113,6 +114,7 @@ def test_cli_exhausted_exits_1_and_names_the_remedies(tmp_path: Path, flags: lis
     assert verified.exit_code == 0  # consistent: an unsolved plan carries no steps
 
 
+@pytest.mark.slow
 def test_cli_batch_counts_exhausted_separately(tmp_path: Path) -> None:
     file = tmp_path / "tip.yaml"
     file.write_text(TIP_FILE)

@@ -63,6 +63,7 @@ def test_no_whole_motion_call_after_a_first_chunk_or_with_the_option_off(monkeyp
     assert not ok and (12, 34) not in seen
 
 
+@pytest.mark.slow
 def test_a_thin_block_laid_down_about_its_corner_needs_the_whole_motion() -> None:
     """A 0.159 x 0.566 m block (pivot-corner-03's) leaning at -60 degrees on its corner is
     laid down about it, flat on the floor, in 14 knots: three chunks. Chunked, the first

@@ -24,6 +24,7 @@ def _y(sim: Simulation) -> np.ndarray:
     return np.array([k.simulated_pose[1] for k in sim.knots])
 
 
+@pytest.mark.slow
 def test_a_block_at_rest_stays_at_rest() -> None:
     """The square on the floor, fingers away: it does not move (within 0.1 mm), the floor
     carries exactly its weight at every step, and it passes."""
@@ -52,6 +53,7 @@ def test_a_carried_block_follows_its_plan_within_1_mm() -> None:
             assert f.touching == 1.0
 
 
+@pytest.mark.slow
 def test_halved_finger_forces_drop_the_object() -> None:
     """The same carry with every finger force halved: the squeeze holds 0.75 of the weight
     by friction, so the square slips out of the grasp and lands on the floor (its centre

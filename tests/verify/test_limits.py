@@ -172,6 +172,7 @@ def test_malformed_limits_fail_their_check_with_a_reason() -> None:
     assert "not a unit vector" in check(long_axis, "finger order").where
 
 
+@pytest.mark.slow
 def test_segment_excursion_is_the_largest_distance_along_the_segment() -> None:
     """Random star-shaped (so simple, mostly non-convex) polygons and segments: the exact
     figure is at least every sample's distance and within half a sample spacing of them."""
