@@ -76,7 +76,13 @@ def test_a_mip_sees_no_clock_and_still_stops_at_its_deadline() -> None:
     model = build_model(build_problem(_scenario(), _carry(40), options)).model
     session = SolverSession(model)
     stopped = session.solve(time_limit=0.3, rel_gap=1e-9)
-    assert stopped.status == "time_limit" and 0.25 <= stopped.seconds < 1.0
+    # The interrupt is polled between HiGHS's steps, so the run ends some way past 0.3 s:
+    # 0.79 s quiet and 1.33 s loaded on a slow machine, where the run left alone is optimal
+    # after 14.4 s. Against that run, not a number of seconds, so any machine speed passes.
+    alone = SolverSession(build_model(build_problem(_scenario(), _carry(40), options)).model)
+    full = alone.solve(time_limit=600.0, rel_gap=1e-9)
+    assert full.status == "optimal"
+    assert stopped.status == "time_limit" and 0.25 <= stopped.seconds < 0.25 * full.seconds
     highs = session._compiled.highs  # type: ignore[union-attr]
     assert highs.getOptionValue("time_limit")[1] == math.inf
     for v in model.component_data_objects(pyo.Var):
