@@ -6,11 +6,22 @@ Infeasible problems and time limits are *results*, never exceptions.
 
 from __future__ import annotations
 
+import signal
+from types import FrameType
+
+EXIT_INTERRUPTED = 130  # as a shell reports a process that SIGINT ended
+EXIT_TERMINATED = 128 + signal.SIGTERM  # 143, as a shell reports a process SIGTERM ended
+
 
 class Terminated(BaseException):
     """SIGTERM reached a command (``kill``, ``timeout``, a scheduler) or a busy batch
     worker (its pool stopping): unwinds the stack as Ctrl-C does, so no partial file is
     left. Not an error and not an ``Exception``, so that nothing on the way catches it."""
+
+
+def raise_terminated(signum: int, frame: FrameType | None) -> None:
+    """A SIGTERM handler: unwind as ``Terminated`` (the core of every SIGTERM handler)."""
+    raise Terminated
 
 
 class VimiqpError(Exception):

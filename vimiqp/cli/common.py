@@ -17,14 +17,16 @@ import click
 from rich.console import Console
 from rich.logging import RichHandler
 
-from vimiqp.cli.entry import EXIT_INTERRUPTED, EXIT_TERMINATED
 from vimiqp.errors import (
+    EXIT_INTERRUPTED,
+    EXIT_TERMINATED,
     OutputError,
     PlanFileError,
     ScenarioError,
     SolverError,
     Terminated,
     VimiqpError,
+    raise_terminated,
 )
 from vimiqp.options import MAX_SEED, MAX_TIME_LIMIT
 
@@ -118,7 +120,7 @@ def _watch_interrupts() -> threading.Event:
         # Without this, SIGTERM ended the process at once: a batch's spawned workers
         # went on planning as orphans, and a file being written stayed half-written.
         seen.set()
-        raise Terminated
+        raise_terminated(signum, frame)
 
     signal.signal(signal.SIGINT, on_sigint)
     signal.signal(signal.SIGTERM, on_sigterm)

@@ -12,18 +12,14 @@ from __future__ import annotations
 
 import signal
 import sys
-from types import FrameType
 
-from vimiqp.errors import Terminated
-
-EXIT_INTERRUPTED = 130  # as a shell reports a process that SIGINT ended
-EXIT_TERMINATED = 128 + signal.SIGTERM  # 143, as a shell reports a process SIGTERM ended
+from vimiqp.errors import EXIT_INTERRUPTED, EXIT_TERMINATED, Terminated, raise_terminated
 
 
 def main() -> None:
     """Import and run the command line; a Ctrl-C or SIGTERM during the import gives one
     line on stderr and the same exit status as during a command (130 or 143)."""
-    signal.signal(signal.SIGTERM, _raise_terminated)
+    signal.signal(signal.SIGTERM, raise_terminated)
     try:
         from vimiqp.cli.main import cli
     except KeyboardInterrupt:
@@ -31,10 +27,6 @@ def main() -> None:
     except Terminated:
         _leave("terminated", EXIT_TERMINATED)
     cli()
-
-
-def _raise_terminated(signum: int, frame: FrameType | None) -> None:
-    raise Terminated
 
 
 def _leave(message: str, code: int) -> None:

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NoReturn, Protocol
 
-from vimiqp.errors import ScenarioError, Terminated, VimiqpError
+from vimiqp.errors import EXIT_TERMINATED, ScenarioError, Terminated, VimiqpError, raise_terminated
 from vimiqp.options import PlannerOptions
 from vimiqp.planfile import FinalCto, SearchStats
 from vimiqp.runs.pipeline import PlanOutcome, plan_to_folder
@@ -396,7 +396,7 @@ def _leave(code: int) -> NoReturn:
 def _raise_terminated(signum: int, frame: Any) -> None:
     logging.disable(logging.CRITICAL)  # libraries log their unwinding; the worker is ending
     threading.excepthook = lambda args: None  # and their threads fail (pyomo's tee readers)
-    raise Terminated
+    raise_terminated(signum, frame)
 
 
 def _run_in_worker(work: Work, job: BatchJob, events: Any) -> BatchRow | Delivery:
@@ -405,7 +405,7 @@ def _run_in_worker(work: Work, job: BatchJob, events: Any) -> BatchRow | Deliver
         events.put({"file": job.file, "kind": "started"})
         return work(job, events)
     except Terminated:
-        _leave(128 + signal.SIGTERM)
+        _leave(EXIT_TERMINATED)
     finally:
         signal.signal(signal.SIGTERM, _exit_now)
 
