@@ -40,9 +40,9 @@ POSITIVE = ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rot
 NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", "p_edge",
                 "facet_margin", "finger_reach", "weight_force", "weight_acceleration",
                 "weight_margin")
-FLAGS = ("pivot_samples", "pivot_first", "land_samples", "ground_samples", "every_proposal",
-         "exact_polish", "incremental", "finger_sweeps", "screen_knots", "qp_by_cutting_planes",
-         "plan_cost", "whole_motion_retry")
+FLAGS = ("pivot_samples", "pivot_first", "goal_first", "land_samples", "ground_samples",
+         "every_proposal", "exact_polish", "incremental", "finger_sweeps", "screen_knots",
+         "qp_by_cutting_planes", "plan_cost", "whole_motion_retry")
 MAX_TIME_SCALE = 64.0  # a motion's knots per leg at most this many times the paced number
 
 @dataclass(frozen=True)
@@ -70,6 +70,7 @@ class PlannerOptions:
     max_step_rotation: float = math.radians(20.0)  # radians it may turn in one step
     pivot_samples: bool = True  # also try turning about a touching corner (tries 2-3)
     pivot_first: bool = True  # sagittal: a resting object's turn tries the pivot first
+    goal_first: bool = True  # into the goal's region: tries that see the goal go first
     land_samples: bool = True  # sagittal: also set an unsupported object down (proposals.py)
     ground_samples: bool = False  # sagittal: from a rest, first try to end resting (measured off)
     every_proposal: bool = False  # --explore: every proposal kind at every edge (proposals.py)

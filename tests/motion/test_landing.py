@@ -147,11 +147,12 @@ def test_landing_then_pivot_keeps_a_corner_on_the_floor() -> None:
 
 def test_landing_on_a_goal_edge_sets_down_and_slides_to_the_goal() -> None:
     """The set-down of the seed-1 failure: lowered onto the floor, then slid along it to
-    the goal exactly, every knot after the landing touching the floor within the snap."""
+    the goal exactly, every knot after the landing touching the floor within the snap.
+    The goal rests on the floor, so the landing is the first try (``goal_first``)."""
     goal = Pose(0.4, 0.1, 0.0)
     tries = _tries(IN_AIR, HERE, goal=goal)
-    assert tries.kinds[:3] == ("straight", "pivot", "land")
-    motion = tries.motion(4)
+    assert tries.kinds[:3] == ("land", "straight", "pivot")
+    motion = tries.motion(0)
     assert motion is not None
     assert motion.poses[-1] == pytest.approx(goal.as_tuple(), abs=1e-12)
     landed = int(np.argmax(motion.poses[:, 1] <= 0.1 + SNAP))

@@ -31,6 +31,8 @@ class Edge:
     # pivot turns about a fixed vertex, so where it ends is set by the turn, not chosen,
     # and may fall in another convex piece of the same slice (the resting part of it)
     siblings: tuple[Region, ...] = ()
+    # Whether ``there`` is the region the final motion to the goal pose starts from
+    enters_goal_region: bool = False
 
     def arrival(self, pose: Pose3) -> Region | None:
         """The region, ``there`` first, then a sibling, whose polygon covers the body

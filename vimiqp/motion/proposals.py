@@ -40,7 +40,7 @@ from vimiqp.motion.sampling import (
     supported,
     vertex_supports,
 )
-from vimiqp.motion.try_order import own_region_first, pivot_first
+from vimiqp.motion.try_order import goal_first, own_region_first, pivot_first
 from vimiqp.options import MAX_TIME_SCALE, PlannerOptions
 from vimiqp.scenario import Scenario
 
@@ -92,8 +92,9 @@ class EdgeTries:
         # random try; a pivot's end is set by its turn, so it is known only once made
         self._made: dict[str, Motion | None] = {
             kind: settled(edge, current, propose(edge, kind, 0, current, rng)) for kind in kinds}
-        self.kinds = own_region_first(edge, pivot_first(edge, current, kinds, self._made),
-                                      self._made)
+        # the pivot's trap (an object lifted off into the air) outweighs a shorter motion
+        ordered = pivot_first(edge, current, goal_first(edge, kinds, self._made), self._made)
+        self.kinds = own_region_first(edge, ordered, self._made)
 
     def kind(self, attempt: int) -> str:
         """straight, pivot, support0 / support1 (first / second support) or random."""
@@ -179,6 +180,12 @@ def _try_order(edge: Edge, current: Pose3) -> tuple[str, ...]:
         # since it led the sagittal unpeg off the paper's path (docs/performance.md)
         grounded = edge.options.ground_samples and _grounded_target(edge, current) is not None
         return ("ground", *order) if grounded else order
+    if edge.goal and edge.options.goal_first and \
+            supported(edge.free, edge.scenario.object, edge.scenario.goal.as_tuple(),
+                      edge.options.contact_snap):
+        # the goal rests on a support: set the object down first and move it resting, not
+        # carried through the air onto it (goal_first; the T unpeg, docs/design.md)
+        return ("land", *order)
     # after the deterministic tries, before the random ones (nearly all of which go through
     # the air): first, it undid the peg's deliberate lift (docs/performance.md)
     return (*order, "land")

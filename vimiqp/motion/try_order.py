@@ -7,7 +7,7 @@ search". Poses are (x, y, theta) in metres and radians, world frame."""
 from __future__ import annotations
 
 from vimiqp.motion.edge import Edge
-from vimiqp.motion.sampling import Motion, Pose3, contact_vertices, rests
+from vimiqp.motion.sampling import Motion, Pose3, build_motion, contact_vertices, rests
 
 
 def pivot_first(edge: Edge, current: Pose3, kinds: tuple[str, ...],
@@ -44,3 +44,36 @@ def own_region_first(edge: Edge, kinds: tuple[str, ...],
         region = None if edge.goal or motion is None else edge.arrival(motion.target)
         return region is not None and region.index != edge.there.index
     return tuple(k for k in kinds if not in_sibling(k)) + tuple(k for k in kinds if in_sibling(k))
+
+
+def goal_first(edge: Edge, kinds: tuple[str, ...],
+               made: dict[str, Motion | None]) -> tuple[str, ...]:
+    """``kinds`` with the tries moved first whose motion ends in the edge's region, when
+    that is the region the final motion starts from (``goal_first``), and from whose end
+    the straight line to the goal pose is free: shortest first (the motion's knots plus
+    the goal line's), the others after them in their order. Between such tries the
+    values (Sec. IV-A) cannot choose, since each leaves one straight line to the goal;
+    the shorter asks less of the grasp and of the contact level. In the T unpeg (seed 0)
+    the supported pivots, first because the object touches nothing, went down towards
+    the hole's floor in 19-20 knots and were proven infeasible or ran into the work
+    limit four times, about 110 s of a 149-s plan; the 3-knot straight turn in the air
+    after them took 1.2 s (docs/design.md, "Motion level and search")."""
+    o = edge.options
+    if not (o.goal_first and edge.enters_goal_region) or edge.goal:
+        return kinds
+    lengths = {kind: _length_to_goal(edge, made.get(kind)) for kind in kinds}
+    seeing = sorted((k for k in kinds if lengths[k] is not None),
+                    key=lambda k: (lengths[k], kinds.index(k)))
+    return (*seeing, *(k for k in kinds if lengths[k] is None))
+
+
+def _length_to_goal(edge: Edge, motion: Motion | None) -> int | None:
+    """Knots of ``motion`` plus those of the straight line from its end to the goal pose;
+    None if it does not end in the edge's region or that line collides."""
+    if motion is None or edge.arrival(motion.target) is not edge.there:
+        return None
+    end, goal = motion.target, edge.scenario.goal.as_tuple()
+    if max(abs(a - b) for a, b in zip(end, goal, strict=True)) <= 1e-9:
+        return len(motion.poses)
+    line = build_motion(edge.free, edge.scenario.object, end, end, goal, "straight", edge.options)
+    return None if line is None else len(motion.poses) + len(line.poses)

@@ -66,7 +66,7 @@ FINGER_KEYS = ("count", "max_force", *LIMIT_KEYS)
 PLANNER_KEYS = ("slices", "slice_range", "dt", "max_samples", "mccormick_segments", "seed",
                 "time_limit", "screen_knots", "plan_cost", "plan_cost_rounds",
                 "plan_cost_bound_steps", "land_samples", "ground_samples", "pivot_first",
-                "whole_motion_retry")
+                "goal_first", "whole_motion_retry")
 
 
 def parse_scenario(text: str, source: str) -> Scenario:
@@ -189,6 +189,7 @@ def _planner(block: Block, defaults: PlannerOptions) -> PlannerOptions:
         land_samples=block.flag("land_samples", defaults.land_samples),
         ground_samples=block.flag("ground_samples", defaults.ground_samples),
         pivot_first=block.flag("pivot_first", defaults.pivot_first),
+        goal_first=block.flag("goal_first", defaults.goal_first),
         whole_motion_retry=block.flag("whole_motion_retry", defaults.whole_motion_retry),
     )
     try:
