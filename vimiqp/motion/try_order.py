@@ -1,8 +1,10 @@
 """Reorderings of an edge's deterministic tries once their motions are made (issue #17):
-a resting object's turn pivots first where the straight line would lift it off
-(``pivot_first``), and tries that end in a sibling region come after those that end in
-the edge's own region (``own_region_first``). See docs/design.md, "Motion level and
-search". Poses are (x, y, theta) in metres and radians, world frame."""
+into the goal's region, the tries from whose end the goal is one free straight line go
+first, shortest first (``goal_first``); a resting object's turn pivots first where the
+straight line would lift it off (``pivot_first``, applied after it); and tries that end
+in a sibling region come after those that end in the edge's own region
+(``own_region_first``). See docs/design.md, "Motion level and search". Poses are
+(x, y, theta) in metres and radians, world frame."""
 
 from __future__ import annotations
 
@@ -57,7 +59,7 @@ def goal_first(edge: Edge, kinds: tuple[str, ...],
     the supported pivots, first because the object touches nothing, went down towards
     the hole's floor in 19-20 knots and were proven infeasible or ran into the work
     limit four times, about 110 s of a 149-s plan; the 3-knot straight turn in the air
-    after them took 1.2 s (docs/design.md, "Motion level and search")."""
+    after them took 1.2 s (docs/design.md, "Towards the goal")."""
     o = edge.options
     if not (o.goal_first and edge.enters_goal_region) or edge.goal:
         return kinds
