@@ -39,11 +39,12 @@ from vimiqp.search.forward import plan
 from vimiqp.verify import verify_plan
 
 VIMIQP = Path(sys.executable).with_name("vimiqp")
-# The T unpeg is the slowest task (about 67 s on the 2-core machine since the compiled
-# HiGHS session, docs/performance.md; the sagittal unpeg, used before, now takes 3 s): it
-# is still planning when interrupted after 4 s, and a 3 s limit always ends it as a
-# timeout. If it ever solves that quickly, pick another scenario.
+# The T unpeg (33-52 s on the slow 2-core machine of session 15, since goal_first; the
+# sagittal unpeg, used before, takes 3 s) is still planning when interrupted after 4 s,
+# and a 3 s limit always ends it as a timeout. If it ever solves that quickly, pick
+# another scenario.
 HARD = ROOT / "scenarios" / "t-unpeg.yaml"
+AGAIN_S = 6.0  # after a Ctrl-C, seconds before the second one (see _interrupt)
 
 
 def _interrupt(args: list[str], after_s: float, terminate: bool = False
@@ -60,6 +61,13 @@ def _interrupt(args: list[str], after_s: float, terminate: bool = False
         os.kill(proc.pid, signal.SIGTERM)
     else:
         os.killpg(proc.pid, signal.SIGINT)
+        try:
+            proc.wait(timeout=AGAIN_S)
+        except subprocess.TimeoutExpired:
+            # A Ctrl-C whose KeyboardInterrupt is raised inside an import lock's weakref
+            # callback is printed as "Exception ignored" and lost (CI, session 15); a
+            # user presses Ctrl-C again, and so does this (docs/design.md, "Failures").
+            os.killpg(proc.pid, signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     _wait_group_gone(proc.pid)
     return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
