@@ -65,7 +65,7 @@ def goal_first(edge: Edge, kinds: tuple[str, ...],
         return kinds
     lengths = {kind: _length_to_goal(edge, made.get(kind)) for kind in kinds}
     seeing = sorted((k for k in kinds if lengths[k] is not None),
-                    key=lambda k: (lengths[k], kinds.index(k)))
+                    key=lambda k: lengths[k] or 0)  # stable: ties keep their order
     return (*seeing, *(k for k in kinds if lengths[k] is None))
 
 

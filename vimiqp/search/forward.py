@@ -217,10 +217,10 @@ def _try_edge(search: Search, i: int, j: int, goal: bool,
     """Sample motions from the current pose into region j (or to the goal) until one
     passes the contact optimisation; append it to the trajectory and return the region
     it ends in (j, or one of ``siblings`` where a pivot ends); None if none passes."""
-    regions = search.graph()[0].regions
+    roadmap = search.graph()[0]
     edge = Edge(search.scenario, paced_for_fingers(search.scenario, search.options), search.free,
-                regions[i], regions[j], goal, siblings,
-                enters_goal_region=j == search.graph()[0].goal_region)
+                roadmap.regions[i], roadmap.regions[j], goal, siblings,
+                enters_goal_region=j == roadmap.goal_region)
     x, y, theta = (float(v) for v in search.trajectory.poses[-1])
     current = (x, y, theta)
     t0 = time.perf_counter()
