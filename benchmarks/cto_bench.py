@@ -24,6 +24,9 @@ import sys
 import time
 from pathlib import Path
 
+import vimiqp  # noqa: F401  (before numpy: pins its kernels, vimiqp.numerics)
+
+# isort: split
 import highspy
 import numpy as np
 

@@ -14,6 +14,9 @@ import sys
 import time
 from typing import Any
 
+import vimiqp  # noqa: F401  (before numpy: pins its kernels, vimiqp.numerics)
+
+# isort: split
 import numpy as np
 import pyomo.environ as pyo
 

@@ -14,6 +14,9 @@ import sys
 import time
 from pathlib import Path
 
+import vimiqp  # noqa: F401  (before numpy: pins its kernels, vimiqp.numerics)
+
+# isort: split
 import shapely
 
 from vimiqp.roadmap import build_roadmap, value_iteration

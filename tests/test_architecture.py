@@ -20,7 +20,7 @@ def test_vimiqp_keeps_every_import_rule() -> None:
 def test_every_stage_is_a_package() -> None:
     """The layout shows the pipeline: only the shared modules sit at the top."""
     top = sorted(p.stem for p in (ROOT / "vimiqp").glob("*.py") if p.stem != "__init__")
-    assert top == ["constants", "errors", "fileio", "finger_limits", "options"]
+    assert top == ["constants", "errors", "fileio", "finger_limits", "numerics", "options"]
     # The plan file and the solver adapter are shared by every stage too; each grew into a
     # package (model, stats, io; session, compiled).
     assert (ROOT / "vimiqp" / "planfile" / "__init__.py").is_file()

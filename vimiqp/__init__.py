@@ -8,4 +8,8 @@ solved through ``solver``) -> planner (forward search with backtracking) -> plan
 -> verify -> render; ``cli`` is the only place that prints or picks paths.
 """
 
+from vimiqp.numerics import pin_kernels as _pin_kernels
+
+_pin_kernels()  # before anything imports numpy: the same arithmetic on every machine
+
 __version__ = "0.1.0"

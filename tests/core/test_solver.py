@@ -101,12 +101,22 @@ def test_ctrl_c_during_a_mip_ends_it_and_is_raised_after_it() -> None:
     model = build_model(build_problem(_scenario(), _carry(40), options)).model
     session = SolverSession(model)
     handler = signal.getsignal(signal.SIGINT)
-    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+
+    def press_ctrl_c_once_held() -> None:
+        # Only once the run holds SIGINT: a fixed 0.3 s could fall before it on a loaded
+        # machine (the model still compiling), where a KeyboardInterrupt can be lost
+        while signal.getsignal(signal.SIGINT) is handler:
+            time.sleep(0.01)
+        time.sleep(0.3)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    presser = threading.Thread(target=press_ctrl_c_once_held, daemon=True)
     start = time.perf_counter()
-    timer.start()
+    presser.start()
     with pytest.raises(KeyboardInterrupt):
         session.solve(time_limit=30.0, rel_gap=1e-9)
-    assert time.perf_counter() - start < 5.0  # the run was ended, not waited out
+    # the run was ended, not waited out: it takes 11-15 s alone
+    assert time.perf_counter() - start < 5.0
     assert signal.getsignal(signal.SIGINT) is handler  # restored
 
 
