@@ -34,7 +34,8 @@ WHOLE_RANGES: dict[str, tuple[int, int]] = {
     "plan_cost_rounds": (0, MAX_PLAN_COST_ROUNDS), "plan_cost_bound_steps": (0, 1000),
     "window": (0, 1000), "wide_window": (0, 1000), "dwell_steps": (0, 1000),
     "chunk_steps": (1, 1000), "mip_node_limit": (1, 10**9), "sweep_rounds": (0, 100),
-    "screen_retimes": (0, 5), "envelope_refinements": (0, 100)}
+    "screen_retimes": (0, 5), "envelope_refinements": (0, 100),
+    "edge_rejections": (0, MAX_SAMPLES)}
 POSITIVE = ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rotation",
             "contact_tolerance", "slip_speed", "torque_tolerance", "time_scale")
 NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", "p_edge",
@@ -54,6 +55,8 @@ class PlannerOptions:
     slice_range: tuple[float, float] = (-math.pi / 2, math.pi / 2)
     dt: float = 0.1
     max_samples: int = 20
+    # contact-level rejections after which an edge is given up (0: none; search/forward.py)
+    edge_rejections: int = 0
     mccormick_segments: int = 12
     seed: int = 0
     time_limit: float = 120.0

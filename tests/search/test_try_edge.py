@@ -104,3 +104,36 @@ def test_a_pivot_that_ends_in_a_sibling_region_moves_the_search_there(monkeypatc
     end = search.trajectory.poses[-1]
     assert regions[2].polygon.buffer(1e-6).covers(Point(end[0], end[1]))
     assert end[2] == pytest.approx(turn)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("limit", [0, 2])
+def test_an_edge_is_given_up_after_edge_rejections_rejected_motions(monkeypatch, roadmap,
+                                                                    limit) -> None:
+    """With ``edge_rejections`` 2 the edge ends at its second motion the contact level
+    rejects (collisions do not count), the trajectory as before it and the edge counted as
+    given up; with 0 (no limit) every one of the ``max_samples`` tries is made."""
+    scenario = square_scenario()
+    options = scenario.planner.with_overrides(max_samples=8, edge_rejections=limit)
+    search = forward.Search(scenario, options, roadmap, value_iteration(roadmap),
+                             np.random.default_rng(0), math.inf, None,
+                             free=free_space(scenario.environment))
+    search.trajectory.extend(np.array([(0.0, 0.1, 0.0)]))
+    i = roadmap.start_region
+    j = next(n for n in roadmap.neighbours[i]
+             if roadmap.regions[n].slice_index != roadmap.regions[i].slice_index)
+    calls: list[int] = []
+
+    def reject(search_: forward.Search, length: int, goal: bool) -> bool:
+        calls.append(length)
+        return False
+
+    monkeypatch.setattr(forward, "check_contacts", reject)
+    assert forward._try_edge(search, i, j, goal=False) is None
+    assert len(search.trajectory) == 1
+    if limit:
+        assert len(calls) == 2 and search.edges_given_up == 1
+        assert search.samples_tried == 2 + search.failures["collision"]
+    else:
+        assert search.samples_tried == 8 and search.edges_given_up == 0
+        assert len(calls) == 8 - search.failures["collision"]

@@ -95,7 +95,8 @@ class FinalCto:
 class SearchStats:
     """The forward search: regions expanded, contact optimisations (calls, build and solve
     time, s), sampling time (s), edges and motions tried, rejections by reason, whether
-    contacts were solved incrementally, the final cost solve (None: none ran), and the
+    contacts were solved incrementally, edges given up after ``edge_rejections`` rejected
+    motions, the final cost solve (None: none ran), and the
     contact windows kept: how many, how many of them polished to exact torques, and the
     worst exact torque residual among them (of m g R, R the largest com-to-vertex
     distance; None: none kept). Every step of the plan comes from a kept window, so that
@@ -109,6 +110,7 @@ class SearchStats:
     motion_time_s: float = 0.0
     edges_tried: int = 0
     samples_tried: int = 0
+    edges_given_up: int = 0
     rejections: Mapping[str, int] = field(default_factory=dict)
     incremental: bool = True
     final_cto: FinalCto | None = None
@@ -121,7 +123,8 @@ class SearchStats:
                 "cto_time_s": self.cto_time_s, "cto_build_time_s": self.cto_build_time_s,
                 "cto_solve_time_s": self.cto_solve_time_s, "motion_time_s": self.motion_time_s,
                 "edges_tried": self.edges_tried, "samples_tried": self.samples_tried,
-                "rejections": dict(self.rejections), "incremental": self.incremental,
+                "edges_given_up": self.edges_given_up, "rejections": dict(self.rejections),
+                "incremental": self.incremental,
                 "final_cto": None if self.final_cto is None else self.final_cto.to_dict(),
                 "windows_kept": self.windows_kept, "windows_polished": self.windows_polished,
                 "worst_torque_residual": self.worst_torque_residual}
@@ -134,7 +137,9 @@ class SearchStats:
             cto_time_s=_float(d["cto_time_s"]), cto_build_time_s=_float(d["cto_build_time_s"]),
             cto_solve_time_s=_float(d["cto_solve_time_s"]),
             motion_time_s=_float(d["motion_time_s"]), edges_tried=_int(d["edges_tried"]),
-            samples_tried=_int(d["samples_tried"]), rejections=_counts(d["rejections"]),
+            samples_tried=_int(d["samples_tried"]),
+            edges_given_up=_int(d.get("edges_given_up", 0)),  # added in session 16
+            rejections=_counts(d["rejections"]),
             incremental=_bool(d["incremental"]),
             final_cto=None if final is None else FinalCto.from_dict(final),
             windows_kept=_int(d["windows_kept"]), windows_polished=_int(d["windows_polished"]),

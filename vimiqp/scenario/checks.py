@@ -66,7 +66,7 @@ FINGER_KEYS = ("count", "max_force", *LIMIT_KEYS)
 PLANNER_KEYS = ("slices", "slice_range", "dt", "max_samples", "mccormick_segments", "seed",
                 "time_limit", "screen_knots", "plan_cost", "plan_cost_rounds",
                 "plan_cost_bound_steps", "land_samples", "ground_samples", "pivot_first",
-                "goal_first", "whole_motion_retry")
+                "goal_first", "whole_motion_retry", "edge_rejections")
 
 
 def parse_scenario(text: str, source: str) -> Scenario:
@@ -191,6 +191,8 @@ def _planner(block: Block, defaults: PlannerOptions) -> PlannerOptions:
         pivot_first=block.flag("pivot_first", defaults.pivot_first),
         goal_first=block.flag("goal_first", defaults.goal_first),
         whole_motion_retry=block.flag("whole_motion_retry", defaults.whole_motion_retry),
+        edge_rejections=block.integer("edge_rejections", defaults.edge_rejections, lo=0,
+                                      hi=MAX_SAMPLES),
     )
     try:
         return defaults.with_overrides(**values)

@@ -227,6 +227,7 @@ def _try_edge(search: Search, i: int, j: int, goal: bool,
     tries = EdgeTries(edge, current, search.rng)  # makes the deterministic motions
     search.motion_time += time.perf_counter() - t0
     length = len(search.trajectory)
+    rejected = 0  # motions the contact level turned down on this edge
     for attempt in range(search.options.max_samples):
         search.remaining()
         search.samples_tried += 1
@@ -250,6 +251,14 @@ def _try_edge(search: Search, i: int, j: int, goal: bool,
             _report(search, i, arrived, attempt)
             return arrived
         search.trajectory.truncate(length)
+        rejected += 1
+        if rejected == search.options.edge_rejections:
+            # The contacts the accepted prefix ends with, fixed, may be what no motion of
+            # this edge can start from: the search backtracks and may come back to it with
+            # others (docs/design.md, "Edges given up")
+            log.debug("edge %d -> %d given up after %d rejected motions", i, j, rejected)
+            search.edges_given_up += 1
+            break
     return None
 
 
@@ -269,6 +278,7 @@ def _search_stats(search: Search, elapsed: float,
         cto_time_s=search.cto_build + search.cto_solve, cto_build_time_s=search.cto_build,
         cto_solve_time_s=search.cto_solve, motion_time_s=search.motion_time,
         edges_tried=search.edges_tried, samples_tried=search.samples_tried,
+        edges_given_up=search.edges_given_up,
         rejections=dict(search.failures), incremental=search.options.incremental,
         final_cto=search.whole.final_cto() if search.whole is not None
         else None if search.final is None else _final_cto(search.final),

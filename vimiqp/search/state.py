@@ -52,6 +52,7 @@ class Search:
     nodes_explored: int = 0
     edges_tried: int = 0
     samples_tried: int = 0
+    edges_given_up: int = 0  # after ``edge_rejections`` rejected motions (forward.py)
     final: CtoResult | None = None
     whole: PlanCost | None = None  # the final cost over the whole plan
     windows_kept: int = 0
