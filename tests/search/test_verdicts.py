@@ -88,6 +88,7 @@ def test_a_tiny_time_limit_is_timeout() -> None:
 def test_explore_doubles_the_samples_and_turns_on_every_proposal() -> None:
     options = _tip(max_samples=3).planner.explored()
     assert options.max_samples == 6 and options.every_proposal
+    assert options.edge_rejections == 0  # every one of the 6 is tried
 
 
 TIP_FILE = ("name: tip\nplane: sagittal\nobject:\n  vertices: [[-0.1,-0.1],[0.1,-0.1],[0.1,0.1],"

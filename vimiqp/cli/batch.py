@@ -65,7 +65,8 @@ NUMERIC = ("time (s)", "steps", "contact calls", "final gap", "runs", "solved", 
 @click.option("--max-samples", type=click.IntRange(min=1), default=None,
               help="Sampled motions per roadmap edge (default: each planner.max_samples).")
 @click.option("--explore", is_flag=True,
-              help="Twice the motions per edge, and every proposal kind at every edge.")
+              help="Twice the motions per edge, no edge given up early, and every "
+                   "proposal kind at every edge.")
 @click.option("--no-render", is_flag=True, help="Do not draw plan.png and plan.gif.")
 @click.option("--simulate", is_flag=True,
               help="Also run each solved plan in MuJoCo (docs/simulation.md): its figures go "

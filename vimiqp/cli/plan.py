@@ -42,8 +42,9 @@ from vimiqp.simulate.options import SimulationOptions
 @click.option("--max-samples", type=click.IntRange(min=1), default=None,
               help="Sampled motions per roadmap edge (default: planner.max_samples).")
 @click.option("--explore", is_flag=True,
-              help="More effort after an exhausted plan: twice the motions per edge, and "
-                   "every proposal kind (supported pivots too) at every edge.")
+              help="More effort after an exhausted plan: twice the motions per edge, "
+                   "no edge given up early, and every proposal kind (supported pivots "
+                   "too) at every edge.")
 @click.option("--bound", "bound_steps", type=click.IntRange(min=1, max=1000), default=None,
               metavar="STEPS",
               help="Also prove a lower bound on the plan's cost J (and so its gap) from "
