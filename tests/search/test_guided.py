@@ -48,22 +48,25 @@ def _unpeg_legs(stand: tuple[float, float, float] = (-0.19, 0.3, 0.0),
 @pytest.mark.slow
 def test_paper_unpeg_strategy_lands_only_with_exact_support() -> None:
     """The paper's strategy, scripted: lift, stand on the left floor with a corner on the
-    rim, three turns about the rim, slide. Up to the second turn it has contacts; the
-    last turn, which lays the bar across the hole, is proven infeasible since issue #13:
-    in its last knots the far end hovers millimetres above the floor, and the 2 mm
-    tolerance used to let the floor carry it there. With a force only where bodies touch,
-    the fingers and the rim alone cannot hold it (mu = 0.1). The search finds other
-    motions (every seed of unpeg.yaml solves, docs/performance.md). The legs up to the
-    first turn solve and already pivot on the rim. (Up to the second turn they solved
-    before the compiled HiGHS session of issue #16; the contacts kept in the earlier windows
-    differ since, and with them what the later windows can do.)"""
+    rim, three turns about the rim, slide. It has no contacts since issue #13: the last
+    turn, which lays the bar across the hole, ends with the far end hovering millimetres
+    above the floor, and the 2 mm tolerance used to let the floor carry it there. With a
+    force only where bodies touch, the fingers and the rim alone cannot hold it (mu =
+    0.1). The search finds other motions (every seed of unpeg.yaml solves,
+    docs/performance.md). The lift and the stand solve, with a corner on the rim. Which
+    later turn is proven infeasible depends on the contacts the earlier windows
+    kept: the third (leg 4) until session 15, the second (leg 3) since session 16's
+    pinned kernels (vimiqp.numerics), which are the same on every machine; up to the
+    second turn solved before the compiled HiGHS session of issue #16."""
     scenario = load_scenario(SCENARIOS / "unpeg.yaml")
     options = scenario.planner.with_overrides(time_limit=120.0)
     plan = plan_contacts(scenario, _unpeg_legs(), options, final_cost=False)
     assert plan.status == "infeasible"
-    assert plan.message.startswith("leg 4 (steps 52..) has no contacts")
-    # The legs up to the first turn are solved, and it pivots on the rim in that turn.
-    early = plan_contacts(scenario, _unpeg_legs()[:3], options, final_cost=False)
+    assert plan.message.startswith("leg 3 (steps 35..) has no contacts")
+    # The lift and the stand solve, and the stand already rests on the rim. (Legs 0-2 solve
+    # within the whole script, which fails at leg 3; ended after the first turn, that turn's
+    # last knot is kept exact, unsettled, as a run's goal is, and the call is exhausted.)
+    early = plan_contacts(scenario, _unpeg_legs()[:2], options, final_cost=False)
     assert early.status == "solved"
     at_rim = [f for s in early.steps for f in s.environment_forces
               if np.hypot(*(np.asarray(f.point) - RIM)) < 1e-4]
