@@ -37,10 +37,15 @@ NUMPY_FEATURES_OFF = "X86_V3 X86_V4 AVX512_ICL AVX512_SPR"
 PINNED = {"OPENBLAS_CORETYPE": OPENBLAS_CORE, "NPY_DISABLE_CPU_FEATURES": NUMPY_FEATURES_OFF}
 
 
+def pins_apply() -> bool:
+    """Whether this machine gets the pins: x86-64 (other architectures keep their own)."""
+    return platform.machine().lower() in ("x86_64", "amd64")
+
+
 def pin_kernels() -> None:
     """Set the kernel pins in ``os.environ`` (where not set already) on x86-64; warn, and
     change nothing, if numpy was imported before: its kernels are chosen by then."""
-    if platform.machine().lower() not in ("x86_64", "amd64"):
+    if not pins_apply():
         return
     if "numpy" in sys.modules:
         if any(os.environ.get(k) != v for k, v in PINNED.items()):

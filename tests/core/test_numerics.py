@@ -3,14 +3,12 @@
 
 from __future__ import annotations
 
-import platform
-
 import numpy as np
 import pytest
 
-from vimiqp.numerics import OPENBLAS_CORE, kernels
+from vimiqp.numerics import OPENBLAS_CORE, kernels, pins_apply
 
-x86 = pytest.mark.skipif(platform.machine().lower() not in ("x86_64", "amd64"),
+x86 = pytest.mark.skipif(not pins_apply(),
                          reason="the pins are for x86-64 (other machines keep their kernels)")
 
 
