@@ -35,7 +35,7 @@ WHOLE_RANGES: dict[str, tuple[int, int]] = {
     "window": (0, 1000), "wide_window": (0, 1000), "dwell_steps": (0, 1000),
     "chunk_steps": (1, 1000), "mip_node_limit": (1, 10**9), "sweep_rounds": (0, 100),
     "screen_retimes": (0, 5), "envelope_refinements": (0, 100),
-    "edge_rejections": (0, MAX_SAMPLES)}
+    "edge_rejections": (0, MAX_SAMPLES), "edge_resamples": (0, MAX_SAMPLES)}
 POSITIVE = ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rotation",
             "contact_tolerance", "slip_speed", "torque_tolerance", "time_scale")
 NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", "p_edge",
@@ -58,6 +58,9 @@ class PlannerOptions:
     # contact-level rejections after which an edge is given up (0: none; search/forward.py):
     # 4 solved 49 of the 60 paper runs (seeds 0-9, 60 s), 0 43 and 8 44, in one batch
     edge_rejections: int = 4
+    # times an edge goes on with its next motions after the region it reached was
+    # backtracked out of (0: never; search/forward.py)
+    edge_resamples: int = 2
     mccormick_segments: int = 12
     seed: int = 0
     time_limit: float = 120.0

@@ -32,7 +32,7 @@ FULL = PlanStats(
     search=SearchStats(
         nodes_explored=4, cto_calls=24, cto_time_s=8.71, cto_build_time_s=1.2,
         cto_solve_time_s=7.51, motion_time_s=0.06, edges_tried=3, samples_tried=15,
-        edges_given_up=1,
+        edges_given_up=1, edges_resampled=2,
         rejections={"collision": 6, "contact optimisation infeasible": 10}, incremental=True,
         final_cto=FinalCto(objective=295.1, lower_bound=207.6, gap=0.296,
                            torque_residual=6.7e-16, polished=True, steps=41, whole_plan=True,
@@ -46,7 +46,7 @@ PLANNER_ORDER = [
     "roadmap_nodes", "roadmap_edges", "value_iterations", "seed", "roadmap_time_s",
     "planning_time_s", "nodes_explored", "cto_calls", "cto_time_s", "cto_build_time_s",
     "cto_solve_time_s", "motion_time_s", "edges_tried", "samples_tried", "edges_given_up",
-    "rejections", "incremental", "final_cto", "windows_kept", "windows_polished",
+    "edges_resampled", "rejections", "incremental", "final_cto", "windows_kept", "windows_polished",
     "worst_torque_residual", "verification"]
 
 
@@ -93,7 +93,7 @@ def test_each_level_that_did_not_run_writes_no_keys(tmp_path: Path) -> None:
     assert list(_written(no_path, tmp_path)) == PLANNER_ORDER[:6]
     assert read_plan(tmp_path / "plan.json").stats == no_path
     written = _written(contacts_only, tmp_path)
-    assert list(written) == PLANNER_ORDER[5:21] and written["final_cto"] is None
+    assert list(written) == PLANNER_ORDER[5:-1] and written["final_cto"] is None
     assert read_plan(tmp_path / "plan.json").stats == contacts_only
 
 

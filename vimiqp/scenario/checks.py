@@ -66,7 +66,8 @@ FINGER_KEYS = ("count", "max_force", *LIMIT_KEYS)
 PLANNER_KEYS = ("slices", "slice_range", "dt", "max_samples", "mccormick_segments", "seed",
                 "time_limit", "screen_knots", "plan_cost", "plan_cost_rounds",
                 "plan_cost_bound_steps", "land_samples", "ground_samples", "pivot_first",
-                "goal_first", "whole_motion_retry", "edge_rejections")
+                "goal_first", "whole_motion_retry", "edge_rejections",
+                "edge_resamples")
 
 
 def parse_scenario(text: str, source: str) -> Scenario:
@@ -193,6 +194,8 @@ def _planner(block: Block, defaults: PlannerOptions) -> PlannerOptions:
         whole_motion_retry=block.flag("whole_motion_retry", defaults.whole_motion_retry),
         edge_rejections=block.integer("edge_rejections", defaults.edge_rejections, lo=0,
                                       hi=MAX_SAMPLES),
+        edge_resamples=block.integer("edge_resamples", defaults.edge_resamples, lo=0,
+                                     hi=MAX_SAMPLES),
     )
     try:
         return defaults.with_overrides(**values)

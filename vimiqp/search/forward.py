@@ -11,6 +11,7 @@ never exceptions.
 from __future__ import annotations
 
 import logging
+import math
 import time
 from dataclasses import dataclass, field
 
@@ -40,14 +41,48 @@ from vimiqp.search.windows import check_contacts
 
 log = logging.getLogger(__name__)
 
+# A resampled edge's next motion must end this far (a fraction of the object's radius,
+# rotation as arc length) from every end already given up on it, else it is skipped
+# without a contact call: a sliver of a region gives ends 1-3 mm apart (the corridor),
+# and from about the same pose the rest fails again (docs/design.md, "Edges resampled").
+RESAMPLE_SPACING = 0.1
+NEAR_GIVEN_UP = "near an end given up"  # the rejection reason of such a motion
+
+
+@dataclass
+class _EdgeRun:
+    """One edge's tries from one pose (region i's last pose, into region j or the goal):
+    where its next try starts, and how often the contact level rejected it. The frame an
+    accepted motion leaves keeps it, so that if the region it reached is backtracked out
+    of, the edge goes on with its next motions (``planner.edge_resamples``)."""
+
+    edge: Edge
+    tries: EdgeTries
+    next_attempt: int = 0
+    rejected: int = 0  # motions the contact level turned down on this edge
+    resamples: int = 0  # times it went on after the region it reached was backtracked
+    given_up: list[tuple[float, float, float]] = field(default_factory=list)  # their ends
+
+    def near_given_up(self, target: tuple[float, float, float], radius: float) -> bool:
+        """Whether ``target`` (x, y in m, theta in rad) lies within RESAMPLE_SPACING of
+        the object's ``radius`` of an end given up: rotation counts as the arc it sweeps
+        at that radius."""
+        x, y, theta = target
+        return any(math.hypot(x - gx, y - gy, radius * (theta - gt))
+                   < RESAMPLE_SPACING * radius for gx, gy, gt in self.given_up)
+
 
 @dataclass
 class _Frame:
-    """One node of the forward pass: its region and the trajectory length on arrival."""
+    """One node of the forward pass: its region, the trajectory length on arrival, the
+    successors tried from it, the edges it may go on with (by successor), and the edge
+    that reached it (the parent's successor and its run; None for the start)."""
 
     region: int
     length: int
     tried: set[int] = field(default_factory=set)
+    resume: dict[int, _EdgeRun] = field(default_factory=dict)
+    via: tuple[int, _EdgeRun] | None = None
 
 
 def plan(scenario: Scenario, options: PlannerOptions | None = None,
@@ -184,27 +219,60 @@ def _expand(search: Search, stack: list[_Frame]) -> _Frame | None:
         frame.tried.add(j)
         if (path, j) in search.dead:
             continue
-        search.edges_tried += 1
+        run = frame.resume.pop(j, None)  # an edge reopened by _resample goes on
+        search.edges_tried += run is None
         # where a pivot may end instead (Edge.siblings): j's slice, not dead on this path
         siblings = tuple(roadmap.regions[k] for k in
                          slice_neighbours(roadmap, frame.region, j, on_path | frame.tried)
                          if (path, k) not in search.dead)
-        arrived = _try_edge(search, frame.region, j, goal=False, siblings=siblings)
+        run = run or _edge_run(search, frame.region, j, False, siblings)
+        arrived = _try_edge(search, frame.region, j, goal=False, siblings=siblings, run=run)
         if arrived is not None:
             frame.tried.add(arrived)
-            return _Frame(arrived, len(search.trajectory))
+            return _Frame(arrived, len(search.trajectory), via=(j, run))
         search.dead.add((path, j))  # V(E_ij) = inf (Sec. IV-A.3), for this path
         log.debug("edge %d -> %d failed", frame.region, j)
     return None
 
 
 def _backtrack(search: Search, stack: list[_Frame]) -> None:
-    """Pop the region and its motion; the parent goes on with its other successors."""
+    """Pop the region and its motion; the parent goes on with the edge that reached it
+    (its next motions: ``_resample``), or else with its other successors."""
     frame = stack.pop()
     if stack:
-        search.dead.add((tuple(f.region for f in stack), frame.region))
+        if not _resample(search, stack, frame):
+            search.dead.add((tuple(f.region for f in stack), frame.region))
         search.trajectory.truncate(stack[-1].length)
     log.debug("backtrack from region %d", frame.region)
+
+
+def _resample(search: Search, stack: list[_Frame], frame: _Frame) -> bool:
+    """Reopen the edge that reached ``frame`` (popped, every successor failed) for its
+    next motions, at most ``edge_resamples`` times per edge and within ``max_samples``.
+    Why: the motion it accepted fixed the pose and contacts that everything after it
+    started from, and another sample of the same edge may end where the rest can go on
+    (peg seed 1, docs/design.md "Edges resampled"). The popped region's subtree is
+    forgotten: its dead edges were dead from the pose that is given up."""
+    if frame.via is None:
+        return False
+    j, run = frame.via
+    # a deterministic proposal's next try is the same motion after a rest, to the same
+    # pose: only a random sample's next try ends elsewhere
+    if run.tries.kind(run.next_attempt - 1) != "random" \
+            or run.resamples >= search.options.edge_resamples \
+            or run.next_attempt >= search.options.max_samples:
+        return False
+    run.resamples += 1
+    x, y, theta = (float(v) for v in search.trajectory.poses[frame.length - 1])
+    run.given_up.append((x, y, theta))  # where the accepted motion ended
+    search.edges_resampled += 1
+    parent = stack[-1]
+    parent.tried -= {j, frame.region}
+    parent.resume[j] = run
+    below = tuple(f.region for f in stack) + (frame.region,)
+    search.dead = {d for d in search.dead if d[0][:len(below)] != below}
+    log.debug("edge %d -> %d resampled from try %d", parent.region, j, run.next_attempt)
+    return True
 
 
 def _reach_goal(search: Search, frame: _Frame) -> bool:
@@ -212,23 +280,31 @@ def _reach_goal(search: Search, frame: _Frame) -> bool:
     return _try_edge(search, frame.region, frame.region, goal=True) is not None
 
 
-def _try_edge(search: Search, i: int, j: int, goal: bool,
-              siblings: tuple[Region, ...] = ()) -> int | None:
-    """Sample motions from the current pose into region j (or to the goal) until one
-    passes the contact optimisation; append it to the trajectory and return the region
-    it ends in (j, or one of ``siblings`` where a pivot ends); None if none passes."""
+def _edge_run(search: Search, i: int, j: int, goal: bool,
+              siblings: tuple[Region, ...] = ()) -> _EdgeRun:
+    """The tries of the edge i -> j (or to the goal) from the current pose."""
     roadmap = search.graph()[0]
     edge = Edge(search.scenario, paced_for_fingers(search.scenario, search.options), search.free,
                 roadmap.regions[i], roadmap.regions[j], goal, siblings,
                 enters_goal_region=j == roadmap.goal_region)
     x, y, theta = (float(v) for v in search.trajectory.poses[-1])
-    current = (x, y, theta)
     t0 = time.perf_counter()
-    tries = EdgeTries(edge, current, search.rng)  # makes the deterministic motions
+    tries = EdgeTries(edge, (x, y, theta), search.rng)  # makes the deterministic motions
     search.motion_time += time.perf_counter() - t0
+    return _EdgeRun(edge, tries)
+
+
+def _try_edge(search: Search, i: int, j: int, goal: bool,
+              siblings: tuple[Region, ...] = (), run: _EdgeRun | None = None) -> int | None:
+    """Sample motions from the current pose into region j (or to the goal) until one
+    passes the contact optimisation; append it to the trajectory and return the region
+    it ends in (j, or one of ``siblings`` where a pivot ends); None if none passes.
+    ``run`` goes on with an edge's earlier tries (from the same pose); it is updated."""
+    run = run or _edge_run(search, i, j, goal, siblings)
+    edge, tries, current = run.edge, run.tries, run.tries.current
     length = len(search.trajectory)
-    rejected = 0  # motions the contact level turned down on this edge
-    for attempt in range(search.options.max_samples):
+    for attempt in range(run.next_attempt, search.options.max_samples):
+        run.next_attempt = attempt + 1
         search.remaining()
         search.samples_tried += 1
         t0 = time.perf_counter()
@@ -236,6 +312,9 @@ def _try_edge(search: Search, i: int, j: int, goal: bool,
         search.motion_time += time.perf_counter() - t0
         if motion is None:
             search.failures["collision"] += 1
+            continue
+        if run.near_given_up(motion.target, search.scenario.object.radius):
+            search.failures[NEAR_GIVEN_UP] += 1
             continue
         # Odd tries rest the object first, so fingers can regrasp before it moves.
         dwell = regrasp_steps(search.scenario, search.options) if attempt % 2 else 0
@@ -251,12 +330,12 @@ def _try_edge(search: Search, i: int, j: int, goal: bool,
             _report(search, i, arrived, attempt)
             return arrived
         search.trajectory.truncate(length)
-        rejected += 1
-        if rejected == search.options.edge_rejections:
+        run.rejected += 1
+        if run.rejected == search.options.edge_rejections:
             # The contacts the accepted prefix ends with, fixed, may be what no motion of
             # this edge can start from: the search backtracks and may come back to it with
             # others (docs/design.md, "Edges given up")
-            log.debug("edge %d -> %d given up after %d rejected motions", i, j, rejected)
+            log.debug("edge %d -> %d given up after %d rejected motions", i, j, run.rejected)
             search.edges_given_up += 1
             break
     return None
@@ -278,7 +357,7 @@ def _search_stats(search: Search, elapsed: float,
         cto_time_s=search.cto_build + search.cto_solve, cto_build_time_s=search.cto_build,
         cto_solve_time_s=search.cto_solve, motion_time_s=search.motion_time,
         edges_tried=search.edges_tried, samples_tried=search.samples_tried,
-        edges_given_up=search.edges_given_up,
+        edges_given_up=search.edges_given_up, edges_resampled=search.edges_resampled,
         rejections=dict(search.failures), incremental=search.options.incremental,
         final_cto=search.whole.final_cto() if search.whole is not None
         else None if search.final is None else _final_cto(search.final),

@@ -1,0 +1,148 @@
+"""Backtracking into an edge's samples (vimiqp.search.forward._resample): when every
+successor of a region failed, the edge that reached it goes on with its next motion, if
+the motion it accepted was a random sample (``planner.edge_resamples`` times at most).
+The contact level is replaced by a stub that accepts only random samples, so the first
+motion accepted on the square's first edge is a random one."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import vimiqp.search.forward as forward
+from tests.scenes import square_scenario
+from vimiqp.geometry.collision import free_space
+from vimiqp.roadmap import Roadmap, build_roadmap, value_iteration
+
+
+@pytest.fixture(scope="module")
+def roadmap() -> Roadmap:
+    scenario = square_scenario()
+    return build_roadmap(scenario, scenario.planner)
+
+
+def _search(roadmap: Roadmap, resamples: int) -> forward.Search:
+    scenario = square_scenario()
+    options = scenario.planner.with_overrides(edge_resamples=resamples, edge_rejections=0)
+    search = forward.Search(scenario, options, roadmap, value_iteration(roadmap),
+                            np.random.default_rng(0), math.inf, None,
+                            free=free_space(scenario.environment))
+    search.trajectory.extend(np.array([(0.0, 0.1, 0.0)]))
+    return search
+
+
+def _accept_random_samples(monkeypatch, search: forward.Search) -> None:
+    """The stub contact level: the try the search is on passes if it is a random sample."""
+    runs: list[forward._EdgeRun] = []
+    made = forward._edge_run
+
+    def recorded(*args, **kwargs) -> forward._EdgeRun:
+        runs.append(made(*args, **kwargs))
+        return runs[-1]
+
+    def random_only(search_: forward.Search, length: int, goal: bool) -> bool:
+        run = runs[-1]
+        return run.tries.kind(run.next_attempt - 1) == "random"
+
+    monkeypatch.setattr(forward, "_edge_run", recorded)
+    monkeypatch.setattr(forward, "check_contacts", random_only)
+
+
+@pytest.mark.slow
+def test_a_region_backtracked_out_of_is_reached_again_by_the_next_random_sample(
+        monkeypatch, roadmap) -> None:
+    """With 1 resample: the start region's first edge accepts a random motion; the region
+    it reached is popped; the same edge (not dead, not counted as a new edge) goes on with
+    its next try, which ends at another pose; popped again, the edge is dead on the path."""
+    search = _search(roadmap, resamples=1)
+    _accept_random_samples(monkeypatch, search)
+    stack = [forward._Frame(roadmap.start_region, 1)]
+    first = forward._expand(search, stack)
+    assert first is not None and first.via is not None
+    j, run = first.via
+    assert run.tries.kind(run.next_attempt - 1) == "random"
+    end = search.trajectory.poses[-1].copy()
+    stack.append(first)
+
+    forward._backtrack(search, stack)  # every successor of ``first`` failed
+    path = (roadmap.start_region,)
+    assert len(search.trajectory) == 1 and (path, j) not in search.dead
+    assert stack[0].resume == {j: run} and j not in stack[0].tried
+    assert search.edges_resampled == 1 and search.edges_tried == 1
+    accepted = run.next_attempt
+
+    again = forward._expand(search, stack)
+    assert again is not None and again.via is not None and again.via[1] is run
+    assert again.via[0] == j and run.next_attempt > accepted and search.edges_tried == 1
+    x, y, theta = search.trajectory.poses[-1]
+    radius = search.scenario.object.radius
+    # another motion, ending at least RESAMPLE_SPACING of the radius from the first one
+    assert math.hypot(x - end[0], y - end[1], radius * (theta - end[2])) \
+        >= forward.RESAMPLE_SPACING * radius
+    assert run.given_up == [tuple(end)]
+    stack.append(again)
+
+    forward._backtrack(search, stack)  # the one resample is spent: the edge is dead
+    assert (path, again.region) in search.dead and not stack[0].resume
+    assert search.edges_resampled == 1
+
+
+@pytest.mark.slow
+def test_with_no_resamples_the_region_is_dead_on_the_path(monkeypatch, roadmap) -> None:
+    search = _search(roadmap, resamples=0)
+    _accept_random_samples(monkeypatch, search)
+    stack = [forward._Frame(roadmap.start_region, 1)]
+    first = forward._expand(search, stack)
+    assert first is not None
+    stack.append(first)
+    forward._backtrack(search, stack)
+    assert ((roadmap.start_region,), first.region) in search.dead
+    assert not stack[0].resume and search.edges_resampled == 0
+
+
+def test_a_deterministic_motion_is_not_resampled(monkeypatch, roadmap) -> None:
+    """Its next try is the same motion after a rest, ending at the same pose: the region it
+    reached is dead on the path, whatever ``edge_resamples`` allows."""
+    search = _search(roadmap, resamples=5)
+    monkeypatch.setattr(forward, "check_contacts", lambda *args: True)  # the first try passes
+    stack = [forward._Frame(roadmap.start_region, 1)]
+    first = forward._expand(search, stack)
+    assert first is not None and first.via is not None
+    run = first.via[1]
+    assert run.tries.kind(run.next_attempt - 1) != "random"
+    stack.append(first)
+    forward._backtrack(search, stack)
+    assert ((roadmap.start_region,), first.region) in search.dead
+    assert search.edges_resampled == 0
+
+
+def test_the_subtree_of_a_resampled_region_is_forgotten(monkeypatch, roadmap) -> None:
+    """Edges dead from the pose that is given up are dead no more: the region is reached
+    again from another pose. Edges dead elsewhere stay dead."""
+    search = _search(roadmap, resamples=1)
+    _accept_random_samples(monkeypatch, search)
+    stack = [forward._Frame(roadmap.start_region, 1)]
+    first = forward._expand(search, stack)
+    assert first is not None
+    below = (roadmap.start_region, first.region)
+    elsewhere = ((roadmap.start_region, -1), 7)
+    search.dead |= {(below, 3), ((*below, 3), 4), elsewhere}
+    stack.append(first)
+    forward._backtrack(search, stack)
+    assert search.dead == {elsewhere}
+
+
+def test_an_end_within_the_spacing_of_one_given_up_is_near() -> None:
+    """The square's radius is 0.1 sqrt(2) m: with a spacing of 0.1 of it, 14.1 mm. A turn
+    counts as the arc it sweeps at that radius."""
+    run = forward._EdgeRun(None, None, given_up=[(0.3, 0.2, 0.5)])  # type: ignore[arg-type]
+    radius = 0.1 * math.sqrt(2)
+    spacing = forward.RESAMPLE_SPACING * radius
+    assert run.near_given_up((0.3 + 0.99 * spacing, 0.2, 0.5), radius)
+    assert not run.near_given_up((0.3 + 1.01 * spacing, 0.2, 0.5), radius)
+    assert not run.near_given_up((0.3, 0.2, 0.5 + 1.01 * forward.RESAMPLE_SPACING), radius)
+    assert run.near_given_up((0.3, 0.2 - 0.5 * spacing, 0.5 + 0.5 * forward.RESAMPLE_SPACING),
+                             radius)
+    assert not forward._EdgeRun(None, None).near_given_up((0.3, 0.2, 0.5), radius)  # type: ignore[arg-type]
