@@ -14,6 +14,8 @@ import pytest
 import vimiqp.search.forward as forward
 from tests.scenes import square_scenario
 from vimiqp.geometry.collision import free_space
+from vimiqp.motion.proposals import EdgeTries
+from vimiqp.motion.sampling import sample_target
 from vimiqp.roadmap import Roadmap, build_roadmap, value_iteration
 
 
@@ -76,11 +78,11 @@ def test_a_region_backtracked_out_of_is_reached_again_by_the_next_random_sample(
     again = forward._expand(search, stack)
     assert again is not None and again.via is not None and again.via[1] is run
     assert again.via[0] == j and run.next_attempt > accepted and search.edges_tried == 1
-    x, y, theta = search.trajectory.poses[-1]
-    radius = search.scenario.object.radius
+    x, y, _ = search.trajectory.poses[-1]
     # another motion, ending at least RESAMPLE_SPACING of the radius from the first one
-    assert math.hypot(x - end[0], y - end[1], radius * (theta - end[2])) \
-        >= forward.RESAMPLE_SPACING * radius
+    # (less what settling onto a surface may move either end)
+    spacing = forward.RESAMPLE_SPACING * search.scenario.object.radius
+    assert math.hypot(x - end[0], y - end[1]) >= spacing - 2 * search.options.contact_snap
     assert run.given_up == [tuple(end)]
     stack.append(again)
 
@@ -134,15 +136,27 @@ def test_the_subtree_of_a_resampled_region_is_forgotten(monkeypatch, roadmap) ->
     assert search.dead == {elsewhere}
 
 
-def test_an_end_within_the_spacing_of_one_given_up_is_near() -> None:
-    """The square's radius is 0.1 sqrt(2) m: with a spacing of 0.1 of it, 14.1 mm. A turn
-    counts as the arc it sweeps at that radius."""
-    run = forward._EdgeRun(None, None, given_up=[(0.3, 0.2, 0.5)])  # type: ignore[arg-type]
-    radius = 0.1 * math.sqrt(2)
-    spacing = forward.RESAMPLE_SPACING * radius
-    assert run.near_given_up((0.3 + 0.99 * spacing, 0.2, 0.5), radius)
-    assert not run.near_given_up((0.3 + 1.01 * spacing, 0.2, 0.5), radius)
-    assert not run.near_given_up((0.3, 0.2, 0.5 + 1.01 * forward.RESAMPLE_SPACING), radius)
-    assert run.near_given_up((0.3, 0.2 - 0.5 * spacing, 0.5 + 0.5 * forward.RESAMPLE_SPACING),
-                             radius)
-    assert not forward._EdgeRun(None, None).near_given_up((0.3, 0.2, 0.5), radius)  # type: ignore[arg-type]
+def test_random_targets_keep_away_from_the_ends_given_up(roadmap) -> None:
+    """After ``avoid``, every random target of the edge lies outside the discs about the
+    ends given up; once the discs cover the whole overlap, no target is left."""
+    scenario = square_scenario()
+    i = roadmap.start_region
+    j = next(n for n in roadmap.neighbours[i]
+             if roadmap.regions[n].slice_index != roadmap.regions[i].slice_index)
+    here, there = roadmap.regions[i], roadmap.regions[j]
+    edge = forward.Edge(scenario, scenario.planner, free_space(scenario.environment), here,
+                        there, False)
+    overlap = here.polygon.intersection(there.polygon)
+    centre = overlap.representative_point()
+    tries = EdgeTries(edge, (0.0, 0.1, 0.0), np.random.default_rng(0))
+    spacing = 0.25 * math.sqrt(overlap.area)
+    tries.avoid([(centre.x, centre.y, there.theta)], spacing)
+    assert tries.targets_left()
+    area = tries.edge.target_area
+    assert area.area == pytest.approx(overlap.difference(centre.buffer(spacing)).area)
+    for _ in range(20):
+        x, y, _ = sample_target(area, (0.0, 0.1, 0.0), there.theta, 1, tries.rng)
+        assert math.hypot(x - centre.x, y - centre.y) >= spacing - 1e-9
+    far = math.hypot(*np.subtract(overlap.bounds[2:], overlap.bounds[:2]))  # its diagonal
+    tries.avoid([(centre.x, centre.y, there.theta)], far)
+    assert not tries.targets_left()

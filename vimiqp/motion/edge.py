@@ -33,6 +33,16 @@ class Edge:
     siblings: tuple[Region, ...] = ()
     # Whether ``there`` is the region the final motion to the goal pose starts from
     enters_goal_region: bool = False
+    # Where a random try's target must not fall (body-origin positions, m): discs about
+    # the ends the search gave up after backtracking (vimiqp.search.forward._resample)
+    avoid: BaseGeometry | None = None
+
+    @cached_property
+    def target_area(self) -> BaseGeometry:
+        """Where a random try's target is drawn (Sec. IV-B): the overlap of ``here`` and
+        ``there``, less ``avoid``."""
+        overlap = self.here.polygon.intersection(self.there.polygon)
+        return overlap if self.avoid is None else overlap.difference(self.avoid)
 
     def arrival(self, pose: Pose3) -> Region | None:
         """The region, ``there`` first, then a sibling, whose polygon covers the body

@@ -20,9 +20,11 @@ from __future__ import annotations
 import dataclasses
 import logging
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from shapely.geometry import Point
+from shapely.ops import unary_union
 
 from vimiqp.geometry.surfaces import settle_poses, world_surfaces
 from vimiqp.motion.edge import Edge
@@ -107,6 +109,18 @@ class EdgeTries:
             return settled(self.edge, self.current,
                            propose(self.edge, kind, attempt, self.current, self.rng))
         return self._made[kind]
+
+    def avoid(self, ends: Sequence[Pose3], spacing: float) -> None:
+        """Draw later random targets at least ``spacing`` (m) from each of ``ends`` (body
+        origins): they were given up after backtracking, and from about the same pose the
+        rest fails again (docs/design.md, "Edges resampled")."""
+        discs = unary_union([Point(x, y).buffer(spacing) for x, y, _ in ends])
+        self.edge = dataclasses.replace(self.edge, avoid=discs)
+
+    def targets_left(self) -> bool:
+        """Whether a random try still has somewhere to end: the goal pose, or some of the
+        target area outside the discs of ``avoid``."""
+        return self.edge.goal or not self.edge.target_area.is_empty
 
     def slower(self, attempt: int, motion: Motion, scale: float) -> Motion | None:
         """Try ``attempt``'s motion along the same path with ``scale`` times the knots of
@@ -353,9 +367,8 @@ def _sample(edge: Edge, current: Pose3, attempt: int, rng: np.random.Generator
     goal pose (a pivot can end exactly there), the straight line is one rest knot at the
     goal: there is nowhere to go, and a random try would carry the object away and back."""
     scenario, o = edge.scenario, edge.options
-    overlap = edge.here.polygon.intersection(edge.there.polygon)
     target = scenario.goal.as_tuple() if edge.goal else \
-        sample_target(overlap, current, edge.there.theta, attempt, rng)
+        sample_target(edge.target_area, current, edge.there.theta, attempt, rng)
     if edge.goal and attempt == 0 and max(abs(np.subtract(target, current))) <= 1e-9:
         return Motion(np.array([target]), target, target, "straight")
     via, kind = sample_via(edge.here.polygon, current, target, attempt, rng, o)

@@ -11,7 +11,6 @@ never exceptions.
 from __future__ import annotations
 
 import logging
-import math
 import time
 from dataclasses import dataclass, field
 
@@ -41,12 +40,11 @@ from vimiqp.search.windows import check_contacts
 
 log = logging.getLogger(__name__)
 
-# A resampled edge's next motion must end this far (a fraction of the object's radius,
-# rotation as arc length) from every end already given up on it, else it is skipped
-# without a contact call: a sliver of a region gives ends 1-3 mm apart (the corridor),
-# and from about the same pose the rest fails again (docs/design.md, "Edges resampled").
+# A resampled edge's later random targets keep this far (a fraction of the object's
+# radius) from every end already given up on it: a sliver of a region gives ends 1-3 mm
+# apart (the corridor), and from about the same pose the rest fails again
+# (docs/design.md, "Edges resampled").
 RESAMPLE_SPACING = 0.1
-NEAR_GIVEN_UP = "near an end given up"  # the rejection reason of such a motion
 
 
 @dataclass
@@ -62,14 +60,6 @@ class _EdgeRun:
     rejected: int = 0  # motions the contact level turned down on this edge
     resamples: int = 0  # times it went on after the region it reached was backtracked
     given_up: list[tuple[float, float, float]] = field(default_factory=list)  # their ends
-
-    def near_given_up(self, target: tuple[float, float, float], radius: float) -> bool:
-        """Whether ``target`` (x, y in m, theta in rad) lies within RESAMPLE_SPACING of
-        the object's ``radius`` of an end given up: rotation counts as the arc it sweeps
-        at that radius."""
-        x, y, theta = target
-        return any(math.hypot(x - gx, y - gy, radius * (theta - gt))
-                   < RESAMPLE_SPACING * radius for gx, gy, gt in self.given_up)
 
 
 @dataclass
@@ -265,6 +255,7 @@ def _resample(search: Search, stack: list[_Frame], frame: _Frame) -> bool:
     run.resamples += 1
     x, y, theta = (float(v) for v in search.trajectory.poses[frame.length - 1])
     run.given_up.append((x, y, theta))  # where the accepted motion ended
+    run.tries.avoid(run.given_up, RESAMPLE_SPACING * search.scenario.object.radius)
     search.edges_resampled += 1
     parent = stack[-1]
     parent.tried -= {j, frame.region}
@@ -304,6 +295,9 @@ def _try_edge(search: Search, i: int, j: int, goal: bool,
     edge, tries, current = run.edge, run.tries, run.tries.current
     length = len(search.trajectory)
     for attempt in range(run.next_attempt, search.options.max_samples):
+        if tries.kind(attempt) == "random" and not tries.targets_left():
+            log.debug("edge %d -> %d: no target left away from the ends given up", i, j)
+            break
         run.next_attempt = attempt + 1
         search.remaining()
         search.samples_tried += 1
@@ -312,9 +306,6 @@ def _try_edge(search: Search, i: int, j: int, goal: bool,
         search.motion_time += time.perf_counter() - t0
         if motion is None:
             search.failures["collision"] += 1
-            continue
-        if run.near_given_up(motion.target, search.scenario.object.radius):
-            search.failures[NEAR_GIVEN_UP] += 1
             continue
         # Odd tries rest the object first, so fingers can regrasp before it moves.
         dwell = regrasp_steps(search.scenario, search.options) if attempt % 2 else 0
