@@ -50,12 +50,12 @@ RESAMPLE_SPACING = 0.1
 @dataclass
 class _EdgeRun:
     """One edge's tries from one pose (region i's last pose, into region j or the goal):
-    where its next try starts, and how often the contact level rejected it. The frame an
-    accepted motion leaves keeps it, so that if the region it reached is backtracked out
-    of, the edge goes on with its next motions (``planner.edge_resamples``)."""
+    where its next try starts, how often the contact level rejected it, and the ends of
+    its accepted motions given up. The frame an accepted motion leaves keeps it, so that
+    if the region it reached is backtracked out of, the edge goes on with its next
+    motions (``planner.edge_resamples``)."""
 
-    edge: Edge
-    tries: EdgeTries
+    tries: EdgeTries  # its edge is ``tries.edge``
     next_attempt: int = 0
     rejected: int = 0  # motions the contact level turned down on this edge
     resamples: int = 0  # times it went on after the region it reached was backtracked
@@ -282,7 +282,7 @@ def _edge_run(search: Search, i: int, j: int, goal: bool,
     t0 = time.perf_counter()
     tries = EdgeTries(edge, (x, y, theta), search.rng)  # makes the deterministic motions
     search.motion_time += time.perf_counter() - t0
-    return _EdgeRun(edge, tries)
+    return _EdgeRun(tries)
 
 
 def _try_edge(search: Search, i: int, j: int, goal: bool,
@@ -292,7 +292,7 @@ def _try_edge(search: Search, i: int, j: int, goal: bool,
     it ends in (j, or one of ``siblings`` where a pivot ends); None if none passes.
     ``run`` goes on with an edge's earlier tries (from the same pose); it is updated."""
     run = run or _edge_run(search, i, j, goal, siblings)
-    edge, tries, current = run.edge, run.tries, run.tries.current
+    tries, current = run.tries, run.tries.current
     length = len(search.trajectory)
     for attempt in range(run.next_attempt, search.options.max_samples):
         if tries.kind(attempt) == "random" and not tries.targets_left():
@@ -317,7 +317,7 @@ def _try_edge(search: Search, i: int, j: int, goal: bool,
             continue
         search.trajectory.extend(np.array([current] * dwell + list(motion.poses)))
         if check_contacts(search, length, goal):
-            arrived = j if goal else edge.arrival_index(motion.target)
+            arrived = j if goal else tries.edge.arrival_index(motion.target)
             _report(search, i, arrived, attempt)
             return arrived
         search.trajectory.truncate(length)
