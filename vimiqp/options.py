@@ -58,8 +58,9 @@ class PlannerOptions:
     # contact-level rejections after which an edge is given up (0: none; search/forward.py):
     # 4 solved 49 of the 60 paper runs (seeds 0-9, 60 s), 0 43 and 8 44, in one batch
     edge_rejections: int = 4
-    # times an edge goes on with its next motions after the region it reached was
-    # backtracked out of (0: never; search/forward.py)
+    # times an edge whose random motion led to a dead region goes on with its next
+    # samples (0: never; search/forward.py): 2 solved 8 of the peg's 10 seeds at 150 s,
+    # 0 4 (one batch; at 60 s the paper tasks gave 44 vs 46 of 60, at the clock's edge)
     edge_resamples: int = 2
     mccormick_segments: int = 12
     seed: int = 0
