@@ -210,13 +210,14 @@ def _expand(search: Search, stack: list[_Frame]) -> _Frame | None:
         if (path, j) in search.dead:
             continue
         run = frame.resume.pop(j, None)  # an edge reopened by _resample goes on
-        search.edges_tried += run is None
-        # where a pivot may end instead (Edge.siblings): j's slice, not dead on this path
-        siblings = tuple(roadmap.regions[k] for k in
-                         slice_neighbours(roadmap, frame.region, j, on_path | frame.tried)
-                         if (path, k) not in search.dead)
-        run = run or _edge_run(search, frame.region, j, False, siblings)
-        arrived = _try_edge(search, frame.region, j, goal=False, siblings=siblings, run=run)
+        if run is None:  # a new edge; a reopened one keeps its edge's siblings
+            search.edges_tried += 1
+            # where a pivot may end instead (Edge.siblings): j's slice, not dead on this path
+            siblings = tuple(roadmap.regions[k] for k in
+                             slice_neighbours(roadmap, frame.region, j, on_path | frame.tried)
+                             if (path, k) not in search.dead)
+            run = _edge_run(search, frame.region, j, False, siblings)
+        arrived = _try_edge(search, frame.region, j, goal=False, run=run)
         if arrived is not None:
             frame.tried.add(arrived)
             return _Frame(arrived, len(search.trajectory), via=(j, run))
@@ -290,7 +291,8 @@ def _try_edge(search: Search, i: int, j: int, goal: bool,
     """Sample motions from the current pose into region j (or to the goal) until one
     passes the contact optimisation; append it to the trajectory and return the region
     it ends in (j, or one of ``siblings`` where a pivot ends); None if none passes.
-    ``run`` goes on with an edge's earlier tries (from the same pose); it is updated."""
+    ``run`` goes on with an edge's earlier tries (from the same pose; its edge's siblings
+    then count); it is updated."""
     run = run or _edge_run(search, i, j, goal, siblings)
     tries, current = run.tries, run.tries.current
     length = len(search.trajectory)
