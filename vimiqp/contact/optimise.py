@@ -16,6 +16,7 @@ from dataclasses import dataclass, field, replace
 from typing import Literal
 
 import numpy as np
+from pyomo.common.gc_manager import PauseGC
 
 from vimiqp.contact.convex import cost_value, time_left
 from vimiqp.contact.cost import relative_gap
@@ -78,6 +79,16 @@ def solve_cto(problem: CtoProblem, time_limit: float, solver: str = "highs") -> 
     never come near the object, so only a few get those rows.
     """
     deadline = time.perf_counter() + time_limit
+    # A call builds and drops models of some 10^5 Python objects. With the collector on,
+    # its full collections sweep the whole heap: 18 of them, 2.3-2.6 s of the corridor's
+    # plan (measured, docs/performance.md "Faster contact calls"). Paused,
+    # the call's garbage goes in young-generation collections after it: 0.7 s in all.
+    with PauseGC():
+        return _solve_swept(problem, deadline, solver)
+
+
+def _solve_swept(problem: CtoProblem, deadline: float, solver: str) -> CtoResult:
+    """``solve_cto`` by ``deadline`` (perf_counter s), with its sweep rounds."""
     spent = (0.0, 0.0)  # build and solve seconds of earlier rounds
     for _ in range(problem.options.sweep_rounds + 1):
         result = _solve_schedules(problem, deadline, solver)

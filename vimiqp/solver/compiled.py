@@ -44,6 +44,7 @@ from pyomo.common.tee import capture_output
 from pyomo.repn import generate_standard_repn
 
 from vimiqp.errors import SolverError
+from vimiqp.solver.linear_terms import linear_terms
 
 INF = highspy.kHighsInf
 
@@ -143,17 +144,15 @@ class CompiledHighs:
         """The row of ``constraint``; ``new_columns``: a variable not yet a column becomes
         the next one (while the model is loaded)."""
         low, body, high = constraint.to_bounded_expression(evaluate_bounds=True)
-        repn = generate_standard_repn(body, quadratic=False)
-        if repn.nonlinear_expr is not None or repn.quadratic_vars:
-            raise SolverError(f"constraint {constraint.name} is not linear")
+        variables, coefficients, constant = _linear_repn(constraint, body)
         terms: dict[int, float] = {}
-        for v, a in zip(repn.linear_vars, repn.linear_coefs, strict=True):
+        for v, a in zip(variables, coefficients, strict=True):
             if new_columns and id(v) not in self._col:
                 self._col[id(v)] = len(self._vars)
                 self._vars.append(v)
             column = self._col[id(v)]
             terms[column] = terms.get(column, 0.0) + float(a)
-        constant = float(repn.constant)
+        constant = float(constant)
         lower = -INF if low is None else float(low) - constant
         upper = INF if high is None else float(high) - constant
         return CompiledRow(tuple(terms), tuple(terms.values()), lower, upper)
@@ -350,6 +349,18 @@ class CompiledHighs:
     def _check(status: Any, call: str) -> None:
         if status == highspy.HighsStatus.kError:
             raise SolverError(f"HiGHS refused {call}")
+
+
+def _linear_repn(constraint: Any, body: Any) -> tuple[Sequence[Any], Sequence[Any], Any]:
+    """(variables, coefficients, constant) of a constraint's body: ``linear_terms``,
+    or pyomo's repn for the expressions it does not cover."""
+    fast = linear_terms(body)
+    if fast is not None:
+        return fast
+    repn = generate_standard_repn(body, quadratic=False)
+    if repn.nonlinear_expr is not None or repn.quadratic_vars:
+        raise SolverError(f"constraint {constraint.name} is not linear")
+    return repn.linear_vars, repn.linear_coefs, repn.constant
 
 
 def _column_data(variables: Sequence[Any]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
