@@ -69,27 +69,27 @@ def _top_linear(expr: Any) -> Terms:
             if v.fixed:
                 constant += c * v.value
                 continue
-            key = id(v)
-            if key in coefs:
-                coefs[key] += c
-            else:
-                coefs[key] = c
-                owners[key] = v
+            _add_term(coefs, owners, v, c)
         elif arg.__class__ in native_numeric_types:
             constant += arg
         elif arg.is_variable_type():
             if arg.fixed:
                 constant += arg.value
                 continue
-            key = id(arg)
-            if key in coefs:
-                coefs[key] += 1
-            else:
-                coefs[key] = 1
-                owners[key] = arg
+            _add_term(coefs, owners, arg, 1)
         else:
             constant += value(arg)
     return constant, coefs, owners
+
+
+def _add_term(coefs: dict[int, Any], owners: dict[int, Any], var: Any, coef: Any) -> None:
+    """coef more of ``var``: a variable seen first comes last (pyomo's order)."""
+    key = id(var)
+    if key in coefs:
+        coefs[key] += coef
+    else:
+        coefs[key] = coef
+        owners[key] = var
 
 
 def _collect(expr: Any, multiplier: Any) -> Terms:
@@ -137,24 +137,14 @@ def _sum(expr: Any, multiplier: Any) -> Terms:
             if v.fixed:
                 constant += multiplier * lhs * value(v)
                 continue
-            key = id(v)
-            if key in coefs:
-                coefs[key] += multiplier * lhs
-            else:
-                coefs[key] = multiplier * lhs
-                owners[key] = v
+            _add_term(coefs, owners, v, multiplier * lhs)
         elif cls in native_numeric_types:
             constant += multiplier * arg
         elif arg.is_variable_type():
             if arg.fixed:
                 constant += multiplier * arg.value
                 continue
-            key = id(arg)
-            if key in coefs:
-                coefs[key] += multiplier
-            else:
-                coefs[key] = multiplier
-                owners[key] = arg
+            _add_term(coefs, owners, arg, multiplier)
         elif not arg.is_potentially_variable():
             constant += multiplier * value(arg)
         else:
@@ -177,12 +167,7 @@ def _linear(expr: Any, multiplier: Any) -> Terms:
         if v.fixed:
             constant += multiplier * value(c) * value(v)
             continue
-        key = id(v)
-        if key in coefs:
-            coefs[key] += multiplier * value(c)
-        else:
-            coefs[key] = multiplier * value(c)
-            owners[key] = v
+        _add_term(coefs, owners, v, multiplier * value(c))
     kept = {k: c for k, c in coefs.items() if not (c.__class__ in native_numeric_types
                                                       and not c)}
     return constant, kept, owners
