@@ -11,7 +11,7 @@ operation for operation, so that the terms come in the same order with bit-ident
 coefficients and constant; their order is the order the compiled session numbers its
 columns in, and HiGHS's runs depend on both. An expression with any other node (a
 power, a function, a product of two variables) returns None, and the caller uses
-``generate_standard_repn``. ``tests/solver/test_linear_terms.py`` holds the two equal
+``generate_standard_repn``. ``tests/core/test_linear_terms.py`` holds the two equal
 on every row of several models, with variables fixed and not.
 """
 
