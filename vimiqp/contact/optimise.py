@@ -80,9 +80,9 @@ def solve_cto(problem: CtoProblem, time_limit: float, solver: str = "highs") -> 
     """
     deadline = time.perf_counter() + time_limit
     # A call builds and drops models of some 10^5 Python objects. With the collector on,
-    # its full collections sweep the whole heap: 18 of them, 2.3-2.6 s of the corridor's
-    # plan (measured, docs/performance.md "Faster contact calls"). Paused,
-    # the call's garbage goes in young-generation collections after it: 0.7 s in all.
+    # its full collections sweep the whole heap: 18 of them, 2.1-2.6 s of the corridor's
+    # plan (measured, docs/performance.md "Faster contact calls"). Paused, the call's
+    # garbage goes in young-generation collections after it: 0.6-0.7 s in all.
     with PauseGC():
         return _solve_swept(problem, deadline, solver)
 

@@ -7,7 +7,8 @@ and deleted constraints (cuts) and variables (slacks). pyomo's persistent interf
 re-reads the whole model on each of those solves; its ``set_instance`` alone took 0.44 s
 of a 20-step contact call whose HiGHS runs took 0.06 s (docs/performance.md, issue #16).
 
-``CompiledHighs`` compiles each constraint's linear representation once (``pyomo.repn``),
+``CompiledHighs`` compiles each constraint's linear representation once
+(``vimiqp.solver.linear_terms``, or ``pyomo.repn`` for what that does not cover),
 passes the whole model to HiGHS as column-wise arrays (``passModel``), and before each
 run compares the model with what HiGHS holds and sends only the differences:
 
