@@ -287,13 +287,13 @@ def _edge_run(search: Search, i: int, j: int, goal: bool,
 
 
 def _try_edge(search: Search, i: int, j: int, goal: bool,
-              siblings: tuple[Region, ...] = (), run: _EdgeRun | None = None) -> int | None:
+              run: _EdgeRun | None = None) -> int | None:
     """Sample motions from the current pose into region j (or to the goal) until one
     passes the contact optimisation; append it to the trajectory and return the region
-    it ends in (j, or one of ``siblings`` where a pivot ends); None if none passes.
-    ``run`` goes on with an edge's earlier tries (from the same pose; its edge's siblings
-    then count); it is updated."""
-    run = run or _edge_run(search, i, j, goal, siblings)
+    it ends in (j, or one of its edge's siblings where a pivot ends); None if none
+    passes. ``run`` (updated) holds the edge's tries, new or going on from earlier ones
+    from the same pose; without it the edge is new and has no siblings."""
+    run = run or _edge_run(search, i, j, goal)
     tries, current = run.tries, run.tries.current
     length = len(search.trajectory)
     for attempt in range(run.next_attempt, search.options.max_samples):
