@@ -43,7 +43,7 @@ NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", 
                 "weight_margin")
 FLAGS = ("pivot_samples", "pivot_first", "goal_first", "land_samples", "ground_samples",
          "every_proposal", "exact_polish", "incremental", "finger_sweeps", "screen_knots",
-         "qp_by_cutting_planes", "plan_cost", "whole_motion_retry")
+         "qp_by_cutting_planes", "plan_cost", "whole_motion_retry", "resample_deterministic")
 MAX_TIME_SCALE = 64.0  # a motion's knots per leg at most this many times the paced number
 
 @dataclass(frozen=True)
@@ -62,6 +62,9 @@ class PlannerOptions:
     # samples (0: never; search/forward.py): 2 solved 8 of the peg's 10 seeds at 150 s,
     # 0 4 (one batch; at 60 s the paper tasks gave 44 vs 46 of 60, at the clock's edge)
     edge_resamples: int = 2
+    # a backtracked deterministic motion's edge goes on with its next kind of motion, not
+    # only a random one's (search/forward.py, docs/design.md "Edges resampled")
+    resample_deterministic: bool = False
     mccormick_segments: int = 12
     seed: int = 0
     time_limit: float = 120.0

@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import time
 
 import numpy as np
 import pytest
 
 from tests.scenes import square_scenario
+from vimiqp.contact import screen
 from vimiqp.contact.screen import Screening, screen_motion
 from vimiqp.finger_limits import FingerLimits
 from vimiqp.motion.sampling import Motion, knots
@@ -149,12 +149,22 @@ def test_an_inertial_failure_is_retried_slower_until_it_passes() -> None:
 
 
 @pytest.mark.parametrize("count", [2, 3])
-def test_a_knot_costs_milliseconds(count: int) -> None:
-    """The point of the screen: far cheaper than a contact call (0.1-3 s)."""
+def test_a_knot_costs_a_bounded_number_of_small_lps(monkeypatch, count: int) -> None:
+    """The point of the screen: far cheaper than a contact call (0.1-3 s of MILPs). As
+    work, not seconds (a loaded machine must pass too): each knot solves at most the hull
+    LP and ``MAX_ASSIGNMENTS`` one-segment-per-finger LPs, of 3 balance rows (twice) plus
+    one force bound per finger group and the table's octagons (none here)."""
+    sizes: list[tuple[int, int]] = []
+    solve = screen.linprog
+
+    def counted(cost, A_ub, b_ub, **kwargs):  # noqa: N803 (scipy's names)
+        sizes.append(A_ub.shape)
+        return solve(cost, A_ub=A_ub, b_ub=b_ub, **kwargs)
+
+    monkeypatch.setattr(screen, "linprog", counted)
     scenario = _square(count=count)
     poses = np.array([AIR] * 2 + [(0.0, 0.5 + 0.001 * k * k, 0.0) for k in range(1, 21)])
-    start = time.perf_counter()
     verdict = screen_motion(scenario, poses, 2, scenario.planner)
-    per_knot = (time.perf_counter() - start) / verdict.knots
     assert verdict.passed and verdict.knots == 20
-    assert per_knot < 0.05
+    assert 20 <= len(sizes) <= 20 * (1 + screen.MAX_ASSIGNMENTS)  # measured: 20, the hull LP alone
+    assert all(rows <= 6 + count for rows, _ in sizes)

@@ -160,3 +160,51 @@ def test_random_targets_keep_away_from_the_ends_given_up(roadmap) -> None:
     far = math.hypot(*np.subtract(overlap.bounds[2:], overlap.bounds[:2]))  # its diagonal
     tries.avoid([(centre.x, centre.y, there.theta)], far)
     assert not tries.targets_left()
+
+
+def test_with_resample_deterministic_the_edge_goes_on_with_its_next_kind(
+        monkeypatch, roadmap) -> None:
+    """``resample_deterministic``: the edge whose first (deterministic) try was accepted
+    goes on, once the region it reached is popped, with the first try of another kind:
+    not with the same motion after a rest, which ends at the same pose."""
+    search = _search(roadmap, resamples=1)
+    search.options = search.options.with_overrides(resample_deterministic=True)
+    monkeypatch.setattr(forward, "check_contacts", lambda *args: True)  # every try passes
+    stack = [forward._Frame(roadmap.start_region, 1)]
+    first = forward._expand(search, stack)
+    assert first is not None and first.via is not None
+    j, run = first.via
+    accepted = run.next_attempt - 1
+    kind = run.tries.kind(accepted)
+    assert kind != "random"
+    end = tuple(search.trajectory.poses[-1])
+    stack.append(first)
+
+    forward._backtrack(search, stack)
+    assert stack[0].resume == {j: run} and search.edges_resampled == 1
+    assert run.given_up == [end]
+    assert run.next_attempt == run.tries.next_kind(accepted, [end], 0.0)
+    assert run.tries.kind(run.next_attempt) != kind
+    again = forward._expand(search, stack)
+    assert again is not None and again.via is not None and again.via[1] is run
+    assert run.tries.kind(run.next_attempt - 1) != kind
+
+
+def test_the_next_kind_skips_a_motion_that_ends_where_one_was_given_up(roadmap) -> None:
+    """``EdgeTries.next_kind``: after try 0, the first try of another kind (the pair's
+    rested twin is the same motion); a kind whose motion ends within the spacing of an end
+    given up is skipped too, down to the random tries."""
+    scenario = square_scenario()
+    i = roadmap.start_region
+    j = next(n for n in roadmap.neighbours[i]
+             if roadmap.regions[n].slice_index != roadmap.regions[i].slice_index)
+    edge = forward.Edge(scenario, scenario.planner, free_space(scenario.environment),
+                        roadmap.regions[i], roadmap.regions[j], False)
+    tries = EdgeTries(edge, (0.0, 0.1, 0.0), np.random.default_rng(0))
+    assert tries.kinds[:2] == ("straight", "pivot")
+    pivot = tries.motion(2)
+    assert pivot is not None
+    assert tries.next_kind(0, [], 0.01) == 2
+    assert tries.next_kind(1, [], 0.01) == 2
+    assert tries.next_kind(0, [pivot.target], 0.01) == 2 * len(tries.kinds)  # random next
+    assert tries.kind(tries.next_kind(0, [pivot.target], 0.01)) == "random"

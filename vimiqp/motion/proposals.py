@@ -117,6 +117,21 @@ class EdgeTries:
         discs = unary_union([Point(x, y).buffer(spacing) for x, y, _ in ends])
         self.edge = dataclasses.replace(self.edge, avoid=discs)
 
+    def next_kind(self, attempt: int, ends: Sequence[Pose3], spacing: float) -> int:
+        """The first try after ``attempt`` of another kind than its own whose motion does
+        not end within ``spacing`` (m) of one of ``ends`` (body origins given up): a
+        deterministic motion's other try is the same motion after a rest, to the same end,
+        and two kinds can end at the same pose (a landing and a straight line to a
+        support). Random tries always qualify; ``avoid`` keeps their targets away."""
+        kind, nxt = self.kind(attempt), attempt + 1
+        while nxt < 2 * len(self.kinds):
+            motion = self._made[self.kind(nxt)]
+            near = motion is not None and _near(motion.target, ends, spacing)
+            if self.kind(nxt) != kind and not near:
+                return nxt
+            nxt += 1
+        return nxt
+
     def targets_left(self) -> bool:
         """Whether a random try still has somewhere to end: the goal pose, or some of the
         target area outside the discs of ``avoid``."""
@@ -137,6 +152,11 @@ class EdgeTries:
         else:  # the deterministic proposals draw nothing from rng
             raw = propose(edge, kind, attempt, self.current, self.rng)
         return settled(edge, self.current, raw)
+
+
+def _near(target: Pose3, ends: Sequence[Pose3], spacing: float) -> bool:
+    """Whether ``target``'s body origin lies within ``spacing`` (m) of one of ``ends``'."""
+    return any(math.hypot(target[0] - x, target[1] - y) < spacing for x, y, _ in ends)
 
 
 def propose(edge: Edge, kind: str, attempt: int, current: Pose3, rng: np.random.Generator

@@ -67,7 +67,7 @@ PLANNER_KEYS = ("slices", "slice_range", "dt", "max_samples", "mccormick_segment
                 "time_limit", "screen_knots", "plan_cost", "plan_cost_rounds",
                 "plan_cost_bound_steps", "land_samples", "ground_samples", "pivot_first",
                 "goal_first", "whole_motion_retry", "edge_rejections",
-                "edge_resamples")
+                "edge_resamples", "resample_deterministic")
 
 
 def parse_scenario(text: str, source: str) -> Scenario:
@@ -196,6 +196,8 @@ def _planner(block: Block, defaults: PlannerOptions) -> PlannerOptions:
                                       hi=MAX_SAMPLES),
         edge_resamples=block.integer("edge_resamples", defaults.edge_resamples, lo=0,
                                      hi=MAX_SAMPLES),
+        resample_deterministic=block.flag("resample_deterministic",
+                                          defaults.resample_deterministic),
     )
     try:
         return defaults.with_overrides(**values)

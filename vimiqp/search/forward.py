@@ -247,16 +247,25 @@ def _resample(search: Search, stack: list[_Frame], frame: _Frame) -> bool:
     if frame.via is None:
         return False
     j, run = frame.via
+    o = search.options
+    accepted = run.next_attempt - 1
     # a deterministic proposal's next try is the same motion after a rest, to the same
-    # pose: only a random sample's next try ends elsewhere
-    if run.tries.kind(run.next_attempt - 1) != "random" \
-            or run.resamples >= search.options.edge_resamples \
-            or run.next_attempt >= search.options.max_samples:
+    # pose: a random sample's next try ends elsewhere, a deterministic one's edge goes on
+    # with its next kind of motion (``resample_deterministic``)
+    deterministic = run.tries.kind(accepted) != "random"
+    if (deterministic and not o.resample_deterministic) \
+            or run.resamples >= o.edge_resamples or run.next_attempt >= o.max_samples:
+        return False
+    x, y, theta = (float(v) for v in search.trajectory.poses[frame.length - 1])
+    spacing = RESAMPLE_SPACING * search.scenario.object.radius
+    ends = [*run.given_up, (x, y, theta)]  # where the accepted motion ended, and earlier
+    after = run.tries.next_kind(accepted, ends, spacing) if deterministic else run.next_attempt
+    if after >= o.max_samples:
         return False
     run.resamples += 1
-    x, y, theta = (float(v) for v in search.trajectory.poses[frame.length - 1])
-    run.given_up.append((x, y, theta))  # where the accepted motion ended
-    run.tries.avoid(run.given_up, RESAMPLE_SPACING * search.scenario.object.radius)
+    run.next_attempt = after
+    run.given_up.append((x, y, theta))
+    run.tries.avoid(run.given_up, spacing)
     search.edges_resampled += 1
     parent = stack[-1]
     parent.tried -= {j, frame.region}
