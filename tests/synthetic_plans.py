@@ -314,15 +314,18 @@ def wrong_goal(plan: Plan, offset: float = 0.1) -> Plan:
 
 
 def ground_not_opposing(plan: Plan, step: int = 3, angle: float = 0.1) -> Plan:
-    """Rule 4: the two left-vertex ground forces turn by +-``angle`` rad off the motion.
+    """Rule 4: the two left-vertex ground forces turn by +-``angle`` rad off the motion,
+    each lengthened by 1 / cos(angle) so that its part along the motion is unchanged.
 
-    Their sideways parts cancel and they act at the same x, so rule 5 still nearly holds.
+    Their sideways parts cancel and they act at the same x, so rule 5 still holds exactly.
     """
     ground = list(plan.steps[step].ground_forces)
     for j, sign in ((0, 1.0), (3, -1.0)):
         fx, fy = ground[j].force
         c, s = math.cos(sign * angle), math.sin(sign * angle)
-        ground[j] = dataclasses.replace(ground[j], force=(c * fx - s * fy, s * fx + c * fy))
+        k = 1.0 / math.cos(angle)
+        ground[j] = dataclasses.replace(
+            ground[j], force=(k * (c * fx - s * fy), k * (s * fx + c * fy)))
     return _replace_step(plan, step, ground_forces=tuple(ground))
 
 
@@ -347,6 +350,17 @@ def torque_off(plan: Plan, step: int = 2, residual: float = 0.01) -> Plan:
     moved = (dataclasses.replace(left, force=(left.force[0], left.force[1] + shift)),
              dataclasses.replace(right, force=(right.force[0], right.force[1] - shift)))
     return _replace_step(plan, step, environment_forces=moved)
+
+
+def weight_off(plan: Plan, step: int = 2, residual: float = 1e-5) -> Plan:
+    """Rule 5: at ``step`` the resting block's two floor forces each carry ``residual`` / 2
+    of m g more, so the forces exceed the weight by ``residual`` m g; the torque about the
+    centre is unchanged (the corners are symmetric) and each force stays in its cone."""
+    extra = residual * MASS * G / 2
+    left, right = plan.steps[step].environment_forces
+    more = tuple(dataclasses.replace(f, force=(f.force[0], f.force[1] + extra))
+                 for f in (left, right))
+    return _replace_step(plan, step, environment_forces=more)
 
 
 def ledge_takes_the_step_normal(plan: Plan) -> Plan:

@@ -263,13 +263,26 @@ def test_floor_force_off_the_object_fails_the_contact_distance_alone() -> None:
     assert check(result, "environment contact").threshold == ENV_CONTACT_TOL == 1e-4
 
 
-def test_torque_residual_of_one_percent_fails_alone() -> None:
-    """0.01 m g R passed the old 0.05; the threshold is 1e-3 now."""
-    result = verify_plan(sp.torque_off(sp.block_resting_on_floor(), step=2, residual=0.01))
+def test_torque_residual_of_1e_5_fails_alone() -> None:
+    """The balances the project promises hold to 1e-6 of m g R: 1e-5 m g R fails (it
+    passed the thresholds of before, 0.05 and then 1e-3)."""
+    result = verify_plan(sp.torque_off(sp.block_resting_on_floor(), step=2, residual=1e-5))
     assert failed_checks(result) == {"torque balance"}
     torque = check(result, "torque balance")
-    assert torque.value == pytest.approx(0.01) and torque.where == "step 2"
-    assert torque.threshold == TORQUE_BALANCE_TOL == 1e-3
+    assert torque.value == pytest.approx(1e-5) and torque.where == "step 2"
+    assert torque.threshold == TORQUE_BALANCE_TOL == 1e-6
+
+
+def test_force_residual_of_1e_5_fails_alone() -> None:
+    """Forces 1e-5 of the weight too large (the old threshold was 1 %): the force balance
+    fails, nothing else; the exact plan's residual is rounding only."""
+    exact = verify_plan(sp.block_resting_on_floor())
+    assert exact.passed and check(exact, "force balance").value < 1e-12
+    result = verify_plan(sp.weight_off(sp.block_resting_on_floor(), step=2, residual=1e-5))
+    assert failed_checks(result) == {"force balance"}
+    force = check(result, "force balance")
+    assert force.value == pytest.approx(1e-5) and force.where == "step 2"
+    assert force.threshold == FORCE_BALANCE_TOL == 1e-6
 
 
 def test_world_corner_on_a_facet_takes_the_facet_normal() -> None:

@@ -54,8 +54,11 @@ GROUND_ANGLE_TOL = 1e-3
 # opposes the slip and lies on the cone's edge. The same absolute slack as the cone check.
 DISSIPATION_TOL = CONE_TOL
 FORCE_ZERO = 1e-9  # N: a ground force smaller than this has no direction to check
-FORCE_BALANCE_TOL = 0.01  # rule 5: |m a - sum f - m g| / (m 9.81)
-TORQUE_BALANCE_TOL = 1e-3  # rule 5: |I alpha - sum r x f| / (m 9.81 R)
+# Rule 5: the balances the project promises, 1e-6 of m g R (docs/design.md, "Normalisation"):
+# the force residual times R within 1e-6 m g R is the force within 1e-6 of m g. The planner
+# keeps every window within it (torque_tolerance, capped at 1e-6; search/exactness.py).
+FORCE_BALANCE_TOL = 1e-6  # rule 5: |m a - sum f - m g| / (m 9.81)
+TORQUE_BALANCE_TOL = 1e-6  # rule 5: |I alpha - sum r x f| / (m 9.81 R)
 GRAVITY_TOL = 1e-6  # rule 5: plan gravity vs the plane's (m/s^2)
 SCENARIO_TOL = 1e-9  # rule 0: plan copy of the scenario (m, rad, kg, m/s)
 MASS_PROPERTY_TOL = 1e-6  # rule 0: com (m) and relative inertia vs a uniform polygon
