@@ -319,8 +319,10 @@ def _worlds(draw: st.DrawFn) -> Scenario:
 @given(_worlds())
 def test_planner_on_random_worlds_returns_a_status_and_solved_plans_verify(
         scenario: Scenario) -> None:
-    """No exception on any random world; whatever is solved passes the verifier."""
-    options = scenario.planner.with_overrides(time_limit=5.0, max_samples=2)
+    """No exception on any random world; whatever is solved passes the verifier. Bounded
+    by work (``max_samples``), not by the clock: with a 5-s limit the path depended on the
+    machine's speed (one of the six worlds needs about 3 s quiet); 600 s is never reached."""
+    options = scenario.planner.with_overrides(time_limit=600.0, max_samples=2)
     result = plan(scenario, options, np.random.default_rng(0))
     assert result.status in STATUSES
     if result.status == "solved":
