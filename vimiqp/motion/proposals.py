@@ -123,14 +123,12 @@ class EdgeTries:
         deterministic motion's other try is the same motion after a rest, to the same end,
         and two kinds can end at the same pose (a landing and a straight line to a
         support). Random tries always qualify; ``avoid`` keeps their targets away."""
-        kind, nxt = self.kind(attempt), attempt + 1
-        while nxt < 2 * len(self.kinds):
-            motion = self._made[self.kind(nxt)]
-            near = motion is not None and _near(motion.target, ends, spacing)
-            if self.kind(nxt) != kind and not near:
+        kind, deterministic = self.kind(attempt), 2 * len(self.kinds)
+        for nxt in range(attempt + 1, deterministic):
+            other, motion = self.kind(nxt), self._made[self.kind(nxt)]
+            if other != kind and not (motion is not None and _near(motion.target, ends, spacing)):
                 return nxt
-            nxt += 1
-        return nxt
+        return max(attempt + 1, deterministic)
 
     def targets_left(self) -> bool:
         """Whether a random try still has somewhere to end: the goal pose, or some of the

@@ -253,19 +253,18 @@ def _resample(search: Search, stack: list[_Frame], frame: _Frame) -> bool:
     # pose: a random sample's next try ends elsewhere, a deterministic one's edge goes on
     # with its next kind of motion (``resample_deterministic``)
     deterministic = run.tries.kind(accepted) != "random"
-    if (deterministic and not o.resample_deterministic) \
-            or run.resamples >= o.edge_resamples or run.next_attempt >= o.max_samples:
+    if (deterministic and not o.resample_deterministic) or run.resamples >= o.edge_resamples:
         return False
     x, y, theta = (float(v) for v in search.trajectory.poses[frame.length - 1])
     spacing = RESAMPLE_SPACING * search.scenario.object.radius
     ends = [*run.given_up, (x, y, theta)]  # where the accepted motion ended, and earlier
     after = run.tries.next_kind(accepted, ends, spacing) if deterministic else run.next_attempt
-    if after >= o.max_samples:
+    if after >= o.max_samples:  # next_kind never goes back: after >= run.next_attempt
         return False
     run.resamples += 1
     run.next_attempt = after
-    run.given_up.append((x, y, theta))
-    run.tries.avoid(run.given_up, spacing)
+    run.given_up = ends
+    run.tries.avoid(ends, spacing)
     search.edges_resampled += 1
     parent = stack[-1]
     parent.tried -= {j, frame.region}
