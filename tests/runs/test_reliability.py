@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import logging
 import math
 import multiprocessing
 import os
@@ -29,11 +30,12 @@ from hypothesis import strategies as st
 from tests.paths import ROOT
 from tests.scenes import BOX_TEXT, SQUARE_TEXT
 from vimiqp.cli import entry
+from vimiqp.cli.common import _watching_interrupts
 from vimiqp.cli.main import cli
-from vimiqp.errors import Terminated
+from vimiqp.errors import EXIT_TERMINATED, Terminated
 from vimiqp.geometry.polygons import centroid, counter_clockwise
 from vimiqp.planfile import STATUSES
-from vimiqp.runs.batch import _sigint_blocked
+from vimiqp.runs.worker_process import init_worker, sigint_blocked
 from vimiqp.scenario import Environment, Fingers, ObjectShape, Pose, Scenario
 from vimiqp.search.forward import plan
 from vimiqp.verify import verify_plan
@@ -45,6 +47,13 @@ VIMIQP = Path(sys.executable).with_name("vimiqp")
 # another scenario.
 HARD = ROOT / "scenarios" / "t-unpeg.yaml"
 AGAIN_S = 6.0  # after a Ctrl-C, seconds before the second one (see _interrupt)
+# The command is started by a small Python that gives it SIGINT's default (a shell without
+# job control, and a pytest-xdist worker, start children with SIGINT ignored) and then
+# execs it, keeping its pid. Not a ``preexec_fn``: that runs Python in a forked copy of
+# this threaded process, which can deadlock before its exec (the subprocess docs); one
+# such child, deaf to SIGTERM, is the likeliest cause of a hung test in CI (stop 36).
+_WITH_SIGINT_THEN_EXEC = ("import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); "
+                          "os.execv(sys.argv[1], sys.argv[1:])")
 
 
 def _interrupt(args: list[str], after_s: float, terminate: bool = False
@@ -52,10 +61,9 @@ def _interrupt(args: list[str], after_s: float, terminate: bool = False
     """Run ``vimiqp ARGS``, send SIGINT to its process group after ``after_s`` seconds
     (Ctrl-C), or with ``terminate`` SIGTERM to the command's process alone (``kill``)."""
     proc = subprocess.Popen(
-        [str(VIMIQP), *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-        start_new_session=True, cwd=ROOT,
-        # a shell without job control starts background jobs with SIGINT ignored
-        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+        [sys.executable, "-c", _WITH_SIGINT_THEN_EXEC, str(VIMIQP), *args],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        start_new_session=True, cwd=ROOT)
     time.sleep(after_s)
     if terminate:
         os.kill(proc.pid, signal.SIGTERM)
@@ -100,13 +108,13 @@ def test_ctrl_c_during_plan_exits_130_and_writes_nothing(tmp_path: Path) -> None
 
 @pytest.mark.parametrize("blocked", [True, False])
 def test_a_ctrl_c_while_a_worker_still_starts_reaches_it_only_unblocked(blocked: bool) -> None:
-    """A spawned process started under ``_sigint_blocked`` ignores SIGINT from its first
+    """A spawned process started under ``sigint_blocked`` ignores SIGINT from its first
     instruction, before Python could ignore it (seen on a slow machine: a batch worker's
     KeyboardInterrupt traceback after Ctrl-C); started without it, the same Ctrl-C ends
     the process. And a Ctrl-C of this process inside the block reaches it after."""
     ctx = multiprocessing.get_context("spawn")
     child = ctx.Process(target=time.sleep, args=(1.0,))
-    with _sigint_blocked() if blocked else contextlib.nullcontext():
+    with sigint_blocked() if blocked else contextlib.nullcontext():
         child.start()
     os.kill(child.pid, signal.SIGINT)  # at once: the child is still starting
     child.join(60)
@@ -129,7 +137,7 @@ def test_a_ctrl_c_inside_the_block_is_raised_when_it_ends() -> None:
     some), where it is ignored: this test did that until session 14, and failed run alone
     while it passed in the whole suite."""
     with pytest.raises(KeyboardInterrupt):
-        with _sigint_blocked():
+        with sigint_blocked():
             signal.pthread_kill(threading.main_thread().ident or 0, signal.SIGINT)
             time.sleep(0.2)  # held: nothing is raised here
             held = True
@@ -209,6 +217,62 @@ def test_the_entry_answers_a_signal_during_the_import(
         signal.signal(signal.SIGTERM, previous)
     assert exit_.value.code == status
     assert capsys.readouterr().err == line + "\n"
+
+
+@pytest.mark.parametrize("bad", [False, True])
+def test_a_command_run_in_process_leaves_the_signal_handlers_as_it_found_them(
+        tmp_path: Path, bad: bool) -> None:
+    """``reports_errors`` handles SIGINT and SIGTERM only while its command runs: the
+    handlers it left behind in a test process made a forked child deaf to SIGTERM."""
+    scenario = tmp_path / "broken.yaml"
+    scenario.write_text("name: [unclosed\n")
+    scenario = scenario if bad else ROOT / "scenarios" / "peg.yaml"
+    before = {n: signal.getsignal(n) for n in (signal.SIGINT, signal.SIGTERM)}
+    result = CliRunner().invoke(cli, ["validate", str(scenario)])
+    assert result.exit_code == (2 if bad else 0), result.output
+    assert {n: signal.getsignal(n) for n in before} == before
+
+
+class _RaisesWhenCollected:
+    """Raises ``exc`` from ``__del__``, where Python only prints it: as a signal's exception
+    raised inside an import lock's weakref callback is lost."""
+
+    def __init__(self, exc: BaseException) -> None:
+        self.exc = exc
+
+    def __del__(self) -> None:
+        raise self.exc
+
+
+def _lose_in_a_finalizer_then_wait(exc: BaseException) -> None:
+    _RaisesWhenCollected(exc)  # collected at once: the exception is printed and lost
+    time.sleep(5.0)
+
+
+def _a_worker_that_loses_terminated() -> None:
+    init_worker(logging.WARNING)
+    _lose_in_a_finalizer_then_wait(Terminated())
+
+
+def test_a_batch_worker_whose_sigterm_is_lost_still_ends() -> None:
+    """Exit 143 at once, not the 5 s of planning on that followed a lost ``Terminated``."""
+    child = multiprocessing.get_context("spawn").Process(target=_a_worker_that_loses_terminated)
+    child.start()
+    child.join(60)
+    assert child.exitcode == EXIT_TERMINATED
+
+
+@pytest.mark.parametrize(("lost", "number"), [(KeyboardInterrupt(), signal.SIGINT),
+                                              (Terminated(), signal.SIGTERM)])
+def test_a_signal_lost_in_a_finalizer_is_sent_again_to_the_command(
+        lost: BaseException, number: int) -> None:
+    """The command's handlers see the signal a second time, and its exception is raised in
+    ordinary code, well before the 5 s wait ends."""
+    started = time.monotonic()
+    with pytest.raises(type(lost)):
+        with _watching_interrupts() as seen:
+            _lose_in_a_finalizer_then_wait(lost)
+    assert seen.is_set() and time.monotonic() - started < 4.0
 
 
 @pytest.mark.slow

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import logging
 import math
@@ -9,7 +10,8 @@ import os
 import signal
 import sys
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -82,35 +84,46 @@ def reports_errors(func: F) -> F:
 
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
-        interrupted = _watch_interrupts()
-        try:
-            return func(*args, **kwargs)
-        except (ScenarioError, PlanFileError) as exc:
-            fail(str(exc), EXIT_BAD_INPUT)
-        except SolverError as exc:
-            # A Ctrl-C that lands inside HiGHS can surface as a solver error instead.
-            fail("interrupted" if interrupted.is_set() else f"solver: {exc}",
-                 EXIT_INTERRUPTED if interrupted.is_set() else EXIT_BAD_INPUT)
-        except VimiqpError as exc:
-            fail(str(exc), EXIT_BAD_INPUT)
-        except OSError as exc:  # a file vimiqp writes: the disk is full, a folder vanished
-            fail(f"{exc.filename or 'output'}: cannot be written ({exc.strerror or exc})",
-                 EXIT_BAD_INPUT)
-        except KeyboardInterrupt:
-            fail("interrupted", EXIT_INTERRUPTED)
-        except Terminated:
-            fail("terminated", EXIT_TERMINATED)
+        with _watching_interrupts() as interrupted:
+            return _reported(func, interrupted, *args, **kwargs)
 
     return wrapper  # type: ignore[return-value]
 
 
-def _watch_interrupts() -> threading.Event:
-    """Note every SIGINT (then raise KeyboardInterrupt as usual) and SIGTERM (then raise
-    ``Terminated``): the command's edge is the one place that may hold this process-wide
-    fact."""
+def _reported(func: Callable[..., Any], interrupted: threading.Event, *args: Any,
+              **kwargs: Any) -> Any:
+    """``func(*args, **kwargs)``, its typed errors turned into one line and a status."""
+    try:
+        return func(*args, **kwargs)
+    except (ScenarioError, PlanFileError) as exc:
+        fail(str(exc), EXIT_BAD_INPUT)
+    except SolverError as exc:
+        # A Ctrl-C that lands inside HiGHS can surface as a solver error instead.
+        fail("interrupted" if interrupted.is_set() else f"solver: {exc}",
+             EXIT_INTERRUPTED if interrupted.is_set() else EXIT_BAD_INPUT)
+    except VimiqpError as exc:
+        fail(str(exc), EXIT_BAD_INPUT)
+    except OSError as exc:  # a file vimiqp writes: the disk is full, a folder vanished
+        fail(f"{exc.filename or 'output'}: cannot be written ({exc.strerror or exc})",
+             EXIT_BAD_INPUT)
+    except KeyboardInterrupt:
+        fail("interrupted", EXIT_INTERRUPTED)
+    except Terminated:
+        fail("terminated", EXIT_TERMINATED)
+
+
+@contextmanager
+def _watching_interrupts() -> Iterator[threading.Event]:
+    """While the command runs, note every SIGINT (then raise KeyboardInterrupt as usual)
+    and SIGTERM (then raise ``Terminated``): the command's edge is the one place that may
+    hold this process-wide fact. The previous handlers come back when it ends, so a
+    command run inside another program (a test's ``CliRunner``) leaves no handler behind:
+    one that stayed would make a forked child stuck before its ``exec`` deaf to SIGTERM
+    (the likeliest cause of a hung test in CI, stop 36; docs/design.md, "Failures")."""
     seen = threading.Event()
     if threading.current_thread() is not threading.main_thread():
-        return seen
+        yield seen
+        return
 
     def on_sigint(signum: int, frame: Any) -> None:
         seen.set()
@@ -122,9 +135,41 @@ def _watch_interrupts() -> threading.Event:
         seen.set()
         raise_terminated(signum, frame)
 
+    previous = {number: signal.getsignal(number) for number in (signal.SIGINT, signal.SIGTERM)}
+    previous_hook = sys.unraisablehook
     signal.signal(signal.SIGINT, on_sigint)
     signal.signal(signal.SIGTERM, on_sigterm)
-    return seen
+    sys.unraisablehook = functools.partial(_signal_again_if_lost, previous_hook)
+    try:
+        yield seen
+    finally:
+        sys.unraisablehook = previous_hook
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+
+
+SIGNAL_AGAIN_S = 0.05  # after a lost Ctrl-C or SIGTERM: out of the callback that lost it
+
+
+def _signal_again_if_lost(previous_hook: Callable[[Any], None], unraisable: Any) -> None:
+    """A Ctrl-C or SIGTERM whose exception was raised where Python cannot raise it (an
+    import lock's weakref callback, a ``__del__``) is only printed, "Exception ignored",
+    and the command went on as if never signalled (CI, session 15; a batch worker under
+    load, session 20). The same signal is sent to the main thread again a moment later,
+    from another thread, so that its handler raises in ordinary code."""
+    numbers = {KeyboardInterrupt: signal.SIGINT, Terminated: signal.SIGTERM}
+    number = numbers.get(type(unraisable.exc_value))
+    if number is None:
+        previous_hook(unraisable)
+        return
+    timer = threading.Timer(SIGNAL_AGAIN_S, _signal_main_thread, (number,))
+    timer.daemon = True
+    timer.start()
+
+
+def _signal_main_thread(number: int) -> None:
+    with contextlib.suppress(OSError):  # the main thread has already ended
+        signal.pthread_kill(threading.main_thread().ident or 0, number)
 
 
 def output_dir(out: str | None, scenario_name: str,

@@ -15,23 +15,19 @@ from __future__ import annotations
 import dataclasses
 import logging
 import multiprocessing
-import os
-import signal
-import threading
-import time
 import traceback
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, NoReturn, Protocol
+from typing import Any, Protocol
 
-from vimiqp.errors import EXIT_TERMINATED, ScenarioError, Terminated, VimiqpError, raise_terminated
+from vimiqp.errors import ScenarioError, VimiqpError
 from vimiqp.options import PlannerOptions
 from vimiqp.planfile import FinalCto, SearchStats
 from vimiqp.runs.pipeline import PlanOutcome, plan_to_folder
+from vimiqp.runs.worker_process import init_worker, run_in_worker, sigint_blocked, stop_workers
 from vimiqp.scenario import Pose, Scenario
 from vimiqp.scenario.reader import load_scenario
 from vimiqp.simulate.options import SimulationOptions
@@ -49,7 +45,6 @@ SIMULATION_COLUMNS = ("sim_passed", "sim_final_error_m", "sim_final_angle_deg",
 Event = dict[str, Any]
 OnEvent = Callable[[Event], None]
 Values = tuple[tuple[str, Any], ...]  # a sweep's (key, value) pairs, in the sweep's order
-TERMINATE_GRACE_S = 3.0  # a worker inside a solver call sees SIGTERM only when it returns
 
 
 @dataclass(frozen=True)
@@ -259,16 +254,16 @@ def _run_pool(items: list[tuple[int, BatchJob]], workers: int, on_event: OnEvent
     """Run ``items`` in one pool, filling ``rows``; return the items lost to a dead worker."""
     ctx = multiprocessing.get_context("spawn")  # no forked copies of solver state
     lost: list[tuple[int, BatchJob]] = []
-    with _sigint_blocked():
+    with sigint_blocked():
         manager = ctx.Manager()
     with manager:  # the manager process ignores SIGINT itself
         events = manager.Queue()
         executor = ProcessPoolExecutor(max_workers=max(1, min(workers, len(items))),
-                                       mp_context=ctx, initializer=_init_worker,
+                                       mp_context=ctx, initializer=init_worker,
                                        initargs=(logging.getLogger().getEffectiveLevel(),))
         try:
-            with _sigint_blocked():  # the workers start as the jobs are submitted
-                futures = {executor.submit(_run_in_worker, work, job, _Tagged(events, i)):
+            with sigint_blocked():  # the workers start as the jobs are submitted
+                futures = {executor.submit(run_in_worker, work, job, _Tagged(events, i)):
                            (i, job) for i, job in items}
             pending: set[Future[BatchRow | Delivery]] = set(futures)
             while pending:
@@ -285,32 +280,10 @@ def _run_pool(items: list[tuple[int, BatchJob]], workers: int, on_event: OnEvent
                                      "row": row})
             _drain(events, on_event)
         except BaseException:
-            _stop_workers(executor)
+            stop_workers(executor)
             raise
         executor.shutdown(wait=True)
     return lost
-
-
-@contextmanager
-def _sigint_blocked() -> Iterator[None]:
-    """Ignore SIGINT while this thread starts processes, and hold it here meanwhile.
-
-    A spawned process inherits an ignored SIGINT (not the signal mask, which it starts
-    with cleared), so a Ctrl-C that reaches it while it still imports (seconds on a slow
-    or loaded machine, before ``_init_worker`` ignores SIGINT itself) is ignored: without
-    this, such a worker printed a KeyboardInterrupt traceback. This thread blocks SIGINT
-    first, so a Ctrl-C of that moment stays pending and reaches the restored handler when
-    the block ends (unless another thread of this process took it meanwhile)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
-    handler = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, handler)
-        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
 
 
 def _collect(future: Future[BatchRow | Delivery], job: BatchJob) -> BatchRow | None:
@@ -347,67 +320,6 @@ def _drain(events: Any, on_event: OnEvent | None) -> None:
 def _emit(on_event: OnEvent | None, event: Event) -> None:
     if on_event is not None:
         on_event(event)
-
-
-def _stop_workers(executor: ProcessPoolExecutor) -> None:
-    """SIGTERM every worker (a busy one unwinds, so atomic writes delete their temporary
-    files), then SIGKILL those still alive after the grace period (inside a solver)."""
-    # ProcessPoolExecutor has no public way to stop running calls before Python 3.14.
-    procs = list((getattr(executor, "_processes", None) or {}).values())
-    for proc in procs:
-        proc.terminate()
-    deadline = time.monotonic() + TERMINATE_GRACE_S
-    for proc in procs:
-        proc.join(max(0.0, deadline - time.monotonic()))
-        if proc.is_alive():
-            proc.kill()
-            proc.join(1.0)
-    # The workers are gone: waiting lets the executor close its queues (no leaked semaphores).
-    executor.shutdown(wait=True, cancel_futures=True)
-
-
-def _init_worker(log_level: int) -> None:
-    """Worker set-up: Ctrl-C is the parent's to handle; SIGTERM ends an idle worker."""
-    # A worker starts no processes. Under the spawn default, the multiprocessing lock pyomo
-    # makes at import is a named semaphore owned by the resource tracker, which warns about
-    # a "leak" when a worker stuck in a solver has to be killed; unnamed locks cannot leak.
-    multiprocessing.set_start_method("fork", force=True)
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # as it started (_sigint_blocked)
-    signal.signal(signal.SIGTERM, _exit_now)
-    logging.basicConfig(level=max(log_level, logging.WARNING),
-                        format="%(processName)s %(name)s: %(message)s")
-    for noisy in ("pyomo", "matplotlib", "PIL"):
-        logging.getLogger(noisy).setLevel(logging.ERROR)
-
-
-def _exit_now(signum: int, frame: Any) -> None:
-    _leave(128 + signum)
-
-
-def _leave(code: int) -> NoReturn:
-    """End the worker now, but run multiprocessing's finalizers first: importing pyomo
-    creates a named semaphore, and skipping its cleanup makes the resource tracker warn."""
-    from multiprocessing import util
-
-    util._exit_function()  # type: ignore[attr-defined]
-    os._exit(code)
-
-
-def _raise_terminated(signum: int, frame: Any) -> None:
-    logging.disable(logging.CRITICAL)  # libraries log their unwinding; the worker is ending
-    threading.excepthook = lambda args: None  # and their threads fail (pyomo's tee readers)
-    raise_terminated(signum, frame)
-
-
-def _run_in_worker(work: Work, job: BatchJob, events: Any) -> BatchRow | Delivery:
-    signal.signal(signal.SIGTERM, _raise_terminated)
-    try:
-        events.put({"file": job.file, "kind": "started"})
-        return work(job, events)
-    except Terminated:
-        _leave(EXIT_TERMINATED)
-    finally:
-        signal.signal(signal.SIGTERM, _exit_now)
 
 
 def exit_status(rows: Sequence[BatchRow]) -> int:
