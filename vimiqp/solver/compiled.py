@@ -32,7 +32,6 @@ constraint or variable cannot be reused by a new one while the old one is still 
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any, NamedTuple
@@ -46,6 +45,7 @@ from pyomo.repn import generate_standard_repn
 
 from vimiqp.errors import SolverError
 from vimiqp.solver.linear_terms import linear_terms
+from vimiqp.solver.model_walk import column_data, data_objects
 
 INF = highspy.kHighsInf
 
@@ -96,7 +96,7 @@ class CompiledHighs:
     # --- the whole model, once -------------------------------------------------------
 
     def _load(self) -> None:
-        variables = list(self.model.component_data_objects(pyo.Var))
+        variables = data_objects(self.model, pyo.Var)
         self._fixed = {id(v) for v in variables if v.fixed}
         # Columns in the order the rows first mention them, as pyomo's own interface
         # orders them (HiGHS's presolve and heuristics depend on the order; in declaration
@@ -104,7 +104,7 @@ class CompiledHighs:
         # row mentions.
         self._vars: list[Any] = []
         self._col: dict[int, int] = {}
-        constraints = list(self.model.component_data_objects(pyo.Constraint, active=True))
+        constraints = data_objects(self.model, pyo.Constraint, active=True)
         rows = [self._compile_row(c, new_columns=True) for c in constraints]
         for v in variables:
             if not v.fixed and id(v) not in self._col:
@@ -163,12 +163,12 @@ class CompiledHighs:
     def sync(self) -> None:
         """Bring HiGHS in step with the model as it now stands. Deleted rows go first, so
         that no row HiGHS keeps mentions a deleted column."""
-        variables = list(self.model.component_data_objects(pyo.Var))
+        variables = data_objects(self.model, pyo.Var)
         if {id(v) for v in variables if v.fixed} != self._fixed:
             self.highs.clearModel()
             self._load()
-            variables = list(self.model.component_data_objects(pyo.Var))
-        active = list(self.model.component_data_objects(pyo.Constraint, active=True))
+            variables = data_objects(self.model, pyo.Var)
+        active = data_objects(self.model, pyo.Constraint, active=True)
         active_ids = {id(c) for c in active}
         inactive = self._row.keys() - active_ids
         gone = {k for k in inactive if not _attached(self._cons[self._row[k]])}
@@ -245,9 +245,15 @@ class CompiledHighs:
             return
         index = np.array(gone, dtype=np.int32)
         self._check(self.highs.deleteRows(index.size, index), "deleteRows")
-        dropped = set(gone)
         for i in gone:
             self._freed.discard(id(self._cons[i]))
+        if gone == list(range(len(self._cons) - len(gone), len(self._cons))):
+            # the last rows (temporary cuts, the usual case): no row moves
+            for c in self._cons[gone[0]:]:
+                del self._row[id(c)]
+            del self._cons[gone[0]:], self._bounds[gone[0]:]
+            return
+        dropped = set(gone)
         self._cons = [c for i, c in enumerate(self._cons) if i not in dropped]
         self._bounds = [b for i, b in enumerate(self._bounds) if i not in dropped]
         self._row = {id(c): i for i, c in enumerate(self._cons)}
@@ -366,15 +372,7 @@ def _linear_repn(constraint: Any, body: Any) -> tuple[Sequence[Any], Sequence[An
 
 def _column_data(variables: Sequence[Any]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Lower and upper bounds (HiGHS's infinity for none) and integrality (1 integer)."""
-    lower = np.empty(len(variables))
-    upper = np.empty(len(variables))
-    integer = np.zeros(len(variables), dtype=np.int8)
-    for j, v in enumerate(variables):
-        lb, ub = v.bounds
-        lower[j] = -INF if lb is None or lb == -math.inf else lb
-        upper[j] = INF if ub is None or ub == math.inf else ub
-        integer[j] = 1 if v.is_integer() else 0
-    return lower, upper, integer
+    return column_data(variables, INF)
 
 
 def _column_wise(rows: Sequence[CompiledRow], n: int
