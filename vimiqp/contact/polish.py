@@ -35,10 +35,6 @@ log = logging.getLogger(__name__)
 
 DESCENT_PENALTY = 1e3  # J per N m of linearisation error in the cost descent's LPs
 SLP_RADIUS = 0.5  # first trust radius of s (0..1 along the facet) when seeking exact torques
-# The sequential LP gives up once a round's linearisation error (N m) is above zero and
-# not lower than the round before by this fraction: it is stuck (see _sequential_lp).
-SLP_STALL = 1e-3
-SLP_ZERO = 1e-9  # N m: an error this small is no error (the exact LP may still follow)
 DESCENT_RADIUS = 0.25  # first trust radius of s in the cost descent
 LINEARISED_GAP = 1e-6  # relative gap of the sequential LPs
 
@@ -85,16 +81,8 @@ def _sequential_lp(h: ModelHandles, P: CtoProblem, session: SolverSession,  # no
     """The product linearised at the current point within a trust radius of s that
     halves each round, each LP minimising the linearisation's violation and followed by
     the exact LP with the new contact points fixed; once that is feasible the solution
-    is exact. Whether it became so within ``polish_rounds`` rounds.
-
-    It gives up early once the error stalls (``SLP_STALL``): the LP's optimum then lies
-    inside the trust region, at the point it was linearised at, and a smaller radius
-    around it has the same optimum. In the corridor's, the peg's and gap-sagittal-02's
-    searches (session 20), 155 of 163 polishes that reached this LP failed, nearly all
-    with the same error in rounds 2-6 (0.6-8.6 s of LPs a run), and none of the 8 that
-    succeeded had stalled (errors 0 from round 1, or falling)."""
+    is exact. Whether it became so within ``polish_rounds`` rounds."""
     radius = SLP_RADIUS
-    previous = float("inf")
     with slack_variables(h) as slacks:
         goal = _slack_goal(h, slacks, cost_weight=0.0, penalty=1.0)
         for _ in range(P.options.polish_rounds):
@@ -105,10 +93,6 @@ def _sequential_lp(h: ModelHandles, P: CtoProblem, session: SolverSession,  # no
                 return False
             if _exact_solve(h, P, session, deadline, "s", quadratic=False).has_solution:
                 return True
-            if violation > SLP_ZERO and violation >= previous * (1.0 - SLP_STALL):
-                log.debug("polish: the linearisation error stalls at %.3g N m", violation)
-                return False
-            previous = violation
             radius *= 0.5
     return False
 
