@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import signal
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -39,3 +41,16 @@ def scenario_paths() -> list[Path]:
     paths = sorted(SCENARIO_DIR.glob("*.yaml"))
     assert paths, f"no scenario files in {SCENARIO_DIR}"
     return paths
+
+
+@pytest.fixture
+def python_sigint() -> Iterator[None]:
+    """Python's own SIGINT handler (KeyboardInterrupt), whatever the test run inherited: a
+    shell without job control starts background jobs (``make test &``, ``nohup``) with
+    SIGINT ignored, and a process the test spawns inherits that. Tests of Ctrl-C passed
+    there only while an earlier command run in the same process had left its own handler
+    behind (it no longer does: cli/common.py); a fresh clone's run failed three (session
+    20)."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)

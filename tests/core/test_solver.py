@@ -93,6 +93,7 @@ def test_a_mip_sees_no_clock_and_still_stops_at_its_deadline() -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.usefixtures("python_sigint")
 def test_ctrl_c_during_a_mip_ends_it_and_is_raised_after_it() -> None:
     """A signal's handler may not run inside HiGHS's interrupt callback (its exception was
     lost in HiGHS: "Solve error", and the plan went on): SIGINT is held, ends the run,

@@ -18,7 +18,6 @@ import subprocess
 import sys
 import threading
 import time
-from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -27,10 +26,11 @@ from click.testing import CliRunner
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from tests.commands import vimiqp_argv
 from tests.paths import ROOT
 from tests.scenes import BOX_TEXT, SQUARE_TEXT
 from vimiqp.cli import entry
-from vimiqp.cli.common import _watching_interrupts
+from vimiqp.cli.common import _reported, _Signalled, _watching_interrupts
 from vimiqp.cli.main import cli
 from vimiqp.errors import EXIT_TERMINATED, Terminated
 from vimiqp.geometry.polygons import centroid, counter_clockwise
@@ -40,20 +40,12 @@ from vimiqp.scenario import Environment, Fingers, ObjectShape, Pose, Scenario
 from vimiqp.search.forward import plan
 from vimiqp.verify import verify_plan
 
-VIMIQP = Path(sys.executable).with_name("vimiqp")
 # The T unpeg (33-52 s on the slow 2-core machine of session 15, since goal_first; the
 # sagittal unpeg, used before, takes 3 s) is still planning when interrupted after 4 s,
 # and a 3 s limit always ends it as a timeout. If it ever solves that quickly, pick
 # another scenario.
 HARD = ROOT / "scenarios" / "t-unpeg.yaml"
 AGAIN_S = 6.0  # after a Ctrl-C, seconds before the second one (see _interrupt)
-# The command is started by a small Python that gives it SIGINT's default (a shell without
-# job control, and a pytest-xdist worker, start children with SIGINT ignored) and then
-# execs it, keeping its pid. Not a ``preexec_fn``: that runs Python in a forked copy of
-# this threaded process, which can deadlock before its exec (the subprocess docs); one
-# such child, deaf to SIGTERM, is the likeliest cause of a hung test in CI (stop 36).
-_WITH_SIGINT_THEN_EXEC = ("import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); "
-                          "os.execv(sys.argv[1], sys.argv[1:])")
 
 
 def _interrupt(args: list[str], after_s: float, terminate: bool = False
@@ -61,8 +53,7 @@ def _interrupt(args: list[str], after_s: float, terminate: bool = False
     """Run ``vimiqp ARGS``, send SIGINT to its process group after ``after_s`` seconds
     (Ctrl-C), or with ``terminate`` SIGTERM to the command's process alone (``kill``)."""
     proc = subprocess.Popen(
-        [sys.executable, "-c", _WITH_SIGINT_THEN_EXEC, str(VIMIQP), *args],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        vimiqp_argv(args), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
         start_new_session=True, cwd=ROOT)
     time.sleep(after_s)
     if terminate:
@@ -106,6 +97,7 @@ def test_ctrl_c_during_plan_exits_130_and_writes_nothing(tmp_path: Path) -> None
     assert _files(tmp_path) == []  # no plan.json, no picture, no temporary file
 
 
+@pytest.mark.usefixtures("python_sigint")  # the child inherits an ignored SIGINT
 @pytest.mark.parametrize("blocked", [True, False])
 def test_a_ctrl_c_while_a_worker_still_starts_reaches_it_only_unblocked(blocked: bool) -> None:
     """A spawned process started under ``sigint_blocked`` ignores SIGINT from its first
@@ -119,15 +111,6 @@ def test_a_ctrl_c_while_a_worker_still_starts_reaches_it_only_unblocked(blocked:
     os.kill(child.pid, signal.SIGINT)  # at once: the child is still starting
     child.join(60)
     assert (child.exitcode == 0) is blocked, child.exitcode
-
-
-@pytest.fixture
-def python_sigint() -> Iterator[None]:
-    """Python's own SIGINT handler (KeyboardInterrupt), whatever the test runner set: a
-    pytest-xdist worker ignores SIGINT."""
-    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
-    yield
-    signal.signal(signal.SIGINT, previous)
 
 
 @pytest.mark.usefixtures("python_sigint")
@@ -272,7 +255,33 @@ def test_a_signal_lost_in_a_finalizer_is_sent_again_to_the_command(
     with pytest.raises(type(lost)):
         with _watching_interrupts() as seen:
             _lose_in_a_finalizer_then_wait(lost)
-    assert seen.is_set() and time.monotonic() - started < 4.0
+    assert seen.number == number and time.monotonic() - started < 4.0
+
+
+def _import_fails() -> None:
+    raise ImportError('generic_type: type "ObjSense" is already registered!')
+
+
+@pytest.mark.parametrize(("number", "status", "line"), [
+    (None, None, None),
+    (signal.SIGINT, 130, "vimiqp: interrupted"),
+    (signal.SIGTERM, 143, "vimiqp: terminated"),
+])
+def test_an_exception_after_a_signal_is_that_signals_line(
+        capsys: pytest.CaptureFixture[str], number: int | None, status: int | None,
+        line: str | None) -> None:
+    """pybind11 turns a KeyboardInterrupt raised while it initialises a module into an
+    ImportError (CI, session 20: a traceback and exit 1 after Ctrl-C); once a signal has
+    come, any exception ends the command with that signal's line and status. Without a
+    signal the exception is a bug, and is raised as it is."""
+    if number is None:
+        with pytest.raises(ImportError):
+            _reported(_import_fails, _Signalled(None))
+        return
+    with pytest.raises(SystemExit) as exit_:
+        _reported(_import_fails, _Signalled(number))
+    assert exit_.value.code == status
+    assert capsys.readouterr().err == f"{line}\n"
 
 
 @pytest.mark.slow

@@ -13,7 +13,6 @@ import json
 import os
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -21,12 +20,12 @@ from typing import Any
 import pytest
 from click.testing import CliRunner
 
+from tests.commands import vimiqp_argv
 from tests.scenes import square_in_box
 from vimiqp.cli.main import cli
 from vimiqp.runs.batch import BatchJob, BatchRow
 from vimiqp.runs.sweep import make_sweep, sweep_jobs
 
-VIMIQP = Path(sys.executable).with_name("vimiqp")
 SWEEP = ["--set", "object.mass=0.1,3", "--set", "goal=[0.1,0.1,0],[0,0.2,0]",
          "--seeds", "0-1"]
 SAME = ("scenario", "status", "steps", "cto_calls", "objective", "gap", "verified", "values",
@@ -106,9 +105,8 @@ def test_a_killed_sweep_resumes_without_replanning_finished_runs(tmp_path: Path)
     out = tmp_path / "out"
     args = ["batch", file, "--set", "object.mass=0.1,0.2,0.3,0.4", "--jobs", "1", "--out",
             str(out), "--no-render", "-q"]
-    proc = subprocess.Popen([str(VIMIQP), *args], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, start_new_session=True,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    proc = subprocess.Popen(vimiqp_argv(args), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
     deadline = time.monotonic() + 60
     while not list(out.rglob("plan.json")) and time.monotonic() < deadline:
         time.sleep(0.02)
@@ -143,10 +141,9 @@ def test_ctrl_c_cancels_the_dask_tasks_and_leaves_no_partial_file(tmp_path: Path
     args = ["batch", _scene(tmp_path), "--set", "object.mass=0.1,0.5", "--set",
             "goal=[0.1,0.1,0],[0,0.2,0]", "--scheduler", "local", "--jobs", "2", "--out",
             str(out), "--no-render", "-q"]
-    proc = subprocess.Popen([str(VIMIQP), *args], stdout=subprocess.PIPE,
+    proc = subprocess.Popen(vimiqp_argv(args), stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, start_new_session=True,
-                            env=os.environ | {"TMPDIR": str(scratch)},
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+                            env=os.environ | {"TMPDIR": str(scratch)})
     deadline = time.monotonic() + 60
     while not list(out.rglob("plan.json")) and time.monotonic() < deadline:
         time.sleep(0.05)

@@ -12,6 +12,7 @@ import sys
 import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -23,8 +24,6 @@ from vimiqp.errors import (
     EXIT_INTERRUPTED,
     EXIT_TERMINATED,
     OutputError,
-    PlanFileError,
-    ScenarioError,
     SolverError,
     Terminated,
     VimiqpError,
@@ -84,55 +83,78 @@ def reports_errors(func: F) -> F:
 
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
-        with _watching_interrupts() as interrupted:
-            return _reported(func, interrupted, *args, **kwargs)
+        with _watching_interrupts() as signalled:
+            return _reported(func, signalled, *args, **kwargs)
 
     return wrapper  # type: ignore[return-value]
 
 
-def _reported(func: Callable[..., Any], interrupted: threading.Event, *args: Any,
+@dataclass
+class _Signalled:
+    """The last SIGINT or SIGTERM the running command received, if any."""
+
+    number: int | None = None
+
+    def fail(self) -> None:
+        """The line and status of that signal."""
+        if self.number == signal.SIGTERM:
+            fail("terminated", EXIT_TERMINATED)
+        fail("interrupted", EXIT_INTERRUPTED)
+
+
+def _reported(func: Callable[..., Any], signalled: _Signalled, *args: Any,
               **kwargs: Any) -> Any:
     """``func(*args, **kwargs)``, its typed errors turned into one line and a status."""
     try:
         return func(*args, **kwargs)
-    except (ScenarioError, PlanFileError) as exc:
-        fail(str(exc), EXIT_BAD_INPUT)
-    except SolverError as exc:
-        # A Ctrl-C that lands inside HiGHS can surface as a solver error instead.
-        fail("interrupted" if interrupted.is_set() else f"solver: {exc}",
-             EXIT_INTERRUPTED if interrupted.is_set() else EXIT_BAD_INPUT)
-    except VimiqpError as exc:
-        fail(str(exc), EXIT_BAD_INPUT)
-    except OSError as exc:  # a file vimiqp writes: the disk is full, a folder vanished
-        fail(f"{exc.filename or 'output'}: cannot be written ({exc.strerror or exc})",
-             EXIT_BAD_INPUT)
     except KeyboardInterrupt:
         fail("interrupted", EXIT_INTERRUPTED)
     except Terminated:
         fail("terminated", EXIT_TERMINATED)
+    except Exception as exc:
+        # A signal that lands inside native code can surface as another exception: HiGHS's
+        # "Solve error", or the ImportError pybind11 makes of a KeyboardInterrupt raised
+        # while it initialises a module (seen in CI, session 20, for scipy's HiGHS). Once
+        # a signal has come, that is the signal's line and status, not a traceback.
+        if signalled.number is not None:
+            signalled.fail()
+        _fail_with(exc)
+
+
+def _fail_with(exc: Exception) -> None:
+    """One line and a status for vimiqp's typed errors and unwritable files; any other
+    exception is raised again (a bug: its traceback is what a report needs)."""
+    if isinstance(exc, SolverError):
+        fail(f"solver: {exc}", EXIT_BAD_INPUT)
+    if isinstance(exc, VimiqpError):  # ScenarioError, PlanFileError and the rest
+        fail(str(exc), EXIT_BAD_INPUT)
+    if isinstance(exc, OSError):  # a file vimiqp writes: the disk is full, a folder vanished
+        fail(f"{exc.filename or 'output'}: cannot be written ({exc.strerror or exc})",
+             EXIT_BAD_INPUT)
+    raise exc
 
 
 @contextmanager
-def _watching_interrupts() -> Iterator[threading.Event]:
+def _watching_interrupts() -> Iterator[_Signalled]:
     """While the command runs, note every SIGINT (then raise KeyboardInterrupt as usual)
     and SIGTERM (then raise ``Terminated``): the command's edge is the one place that may
     hold this process-wide fact. The previous handlers come back when it ends, so a
     command run inside another program (a test's ``CliRunner``) leaves no handler behind:
     one that stayed would make a forked child stuck before its ``exec`` deaf to SIGTERM
     (the likeliest cause of a hung test in CI, stop 36; docs/design.md, "Failures")."""
-    seen = threading.Event()
+    seen = _Signalled()
     if threading.current_thread() is not threading.main_thread():
         yield seen
         return
 
     def on_sigint(signum: int, frame: Any) -> None:
-        seen.set()
+        seen.number = signum
         signal.default_int_handler(signum, frame)
 
     def on_sigterm(signum: int, frame: Any) -> None:
         # Without this, SIGTERM ended the process at once: a batch's spawned workers
         # went on planning as orphans, and a file being written stayed half-written.
-        seen.set()
+        seen.number = signum
         raise_terminated(signum, frame)
 
     previous = {number: signal.getsignal(number) for number in (signal.SIGINT, signal.SIGTERM)}
