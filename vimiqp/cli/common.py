@@ -171,6 +171,7 @@ def _watching_interrupts() -> Iterator[_Signalled]:
 
 
 SIGNAL_AGAIN_S = 0.05  # after a lost Ctrl-C or SIGTERM: out of the callback that lost it
+_SIGNAL_OF = {KeyboardInterrupt: signal.SIGINT, Terminated: signal.SIGTERM}
 
 
 def _signal_again_if_lost(previous_hook: Callable[[Any], None], unraisable: Any) -> None:
@@ -179,8 +180,7 @@ def _signal_again_if_lost(previous_hook: Callable[[Any], None], unraisable: Any)
     and the command went on as if never signalled (CI, session 15; a batch worker under
     load, session 20). The same signal is sent to the main thread again a moment later,
     from another thread, so that its handler raises in ordinary code."""
-    numbers = {KeyboardInterrupt: signal.SIGINT, Terminated: signal.SIGTERM}
-    number = numbers.get(type(unraisable.exc_value))
+    number = _SIGNAL_OF.get(type(unraisable.exc_value))
     if number is None:
         previous_hook(unraisable)
         return

@@ -47,7 +47,6 @@ def sigint_blocked() -> Iterator[None]:
         signal.pthread_sigmask(signal.SIG_SETMASK, mask)
 
 
-
 def stop_workers(executor: ProcessPoolExecutor) -> None:
     """SIGTERM every worker (a busy one unwinds, so atomic writes delete their temporary
     files), then SIGKILL those still alive after the grace period (inside a solver)."""

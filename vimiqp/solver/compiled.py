@@ -247,8 +247,8 @@ class CompiledHighs:
         self._check(self.highs.deleteRows(index.size, index), "deleteRows")
         for i in gone:
             self._freed.discard(id(self._cons[i]))
-        if gone == list(range(len(self._cons) - len(gone), len(self._cons))):
-            # the last rows (temporary cuts, the usual case): no row moves
+        if gone[0] == len(self._cons) - len(gone):  # sorted, unique: the last rows
+            # (temporary cuts, the usual case): no row moves
             for c in self._cons[gone[0]:]:
                 del self._row[id(c)]
             del self._cons[gone[0]:], self._bounds[gone[0]:]

@@ -17,8 +17,6 @@ from typing import Any
 import numpy as np
 from pyomo.common.numeric_types import native_numeric_types
 
-INF = math.inf
-
 
 def data_objects(model: Any, ctype: Any, active: bool | None = None) -> list[Any]:
     """``list(model.component_data_objects(ctype, active=active))``: every data object of
@@ -69,8 +67,8 @@ def column_data(variables: Sequence[Any], infinity: float
             ub = known[1] if ub is None else ub if known[1] is None else min(ub, known[1])
         else:
             lb, ub = v.bounds
-        lower[j] = -infinity if lb is None or lb == -INF else lb
-        upper[j] = infinity if ub is None or ub == INF else ub
+        lower[j] = -infinity if lb is None or lb == -math.inf else lb
+        upper[j] = infinity if ub is None or ub == math.inf else ub
         integer[j] = 1 if known[2] else 0
     return lower, upper, integer
 
