@@ -24,6 +24,21 @@ def raise_terminated(signum: int, frame: FrameType | None) -> None:
     raise Terminated
 
 
+# The one table of how a signal ends a command: the exception it unwinds as, and the
+# line and status the user sees (the console script before its imports, the CLI's
+# commands, and a lost signal sent again all read it).
+SIGNAL_OF: dict[type[BaseException], int] = {KeyboardInterrupt: signal.SIGINT,
+                                             Terminated: signal.SIGTERM}
+SIGNAL_EXITS: dict[int, tuple[str, int]] = {signal.SIGINT: ("interrupted", EXIT_INTERRUPTED),
+                                            signal.SIGTERM: ("terminated", EXIT_TERMINATED)}
+
+
+def signal_exit(exc: BaseException) -> tuple[str, int]:
+    """The line and exit status of the signal ``exc`` (a KeyboardInterrupt or
+    ``Terminated``) unwinds from."""
+    return SIGNAL_EXITS[SIGNAL_OF[type(exc)]]
+
+
 class VimiqpError(Exception):
     """Base class of every error vimiqp raises on purpose."""
 

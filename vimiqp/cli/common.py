@@ -21,13 +21,14 @@ from rich.console import Console
 from rich.logging import RichHandler
 
 from vimiqp.errors import (
-    EXIT_INTERRUPTED,
-    EXIT_TERMINATED,
+    SIGNAL_EXITS,
+    SIGNAL_OF,
     OutputError,
     SolverError,
     Terminated,
     VimiqpError,
     raise_terminated,
+    signal_exit,
 )
 from vimiqp.options import MAX_SEED, MAX_TIME_LIMIT
 
@@ -97,9 +98,7 @@ class _Signalled:
 
     def fail(self) -> None:
         """The line and status of that signal."""
-        if self.number == signal.SIGTERM:
-            fail("terminated", EXIT_TERMINATED)
-        fail("interrupted", EXIT_INTERRUPTED)
+        fail(*SIGNAL_EXITS[self.number if self.number is not None else signal.SIGINT])
 
 
 def _reported(func: Callable[..., Any], signalled: _Signalled, *args: Any,
@@ -107,10 +106,8 @@ def _reported(func: Callable[..., Any], signalled: _Signalled, *args: Any,
     """``func(*args, **kwargs)``, its typed errors turned into one line and a status."""
     try:
         return func(*args, **kwargs)
-    except KeyboardInterrupt:
-        fail("interrupted", EXIT_INTERRUPTED)
-    except Terminated:
-        fail("terminated", EXIT_TERMINATED)
+    except (KeyboardInterrupt, Terminated) as exc:
+        fail(*signal_exit(exc))
     except Exception as exc:
         # A signal that lands inside native code can surface as another exception: HiGHS's
         # "Solve error", or the ImportError pybind11 makes of a KeyboardInterrupt raised
@@ -171,7 +168,6 @@ def _watching_interrupts() -> Iterator[_Signalled]:
 
 
 SIGNAL_AGAIN_S = 0.05  # after a lost Ctrl-C or SIGTERM: out of the callback that lost it
-_SIGNAL_OF = {KeyboardInterrupt: signal.SIGINT, Terminated: signal.SIGTERM}
 
 
 def _signal_again_if_lost(previous_hook: Callable[[Any], None], unraisable: Any) -> None:
@@ -180,7 +176,7 @@ def _signal_again_if_lost(previous_hook: Callable[[Any], None], unraisable: Any)
     and the command went on as if never signalled (CI, session 15; a batch worker under
     load, session 20). The same signal is sent to the main thread again a moment later,
     from another thread, so that its handler raises in ordinary code."""
-    number = _SIGNAL_OF.get(type(unraisable.exc_value))
+    number = SIGNAL_OF.get(type(unraisable.exc_value))
     if number is None:
         previous_hook(unraisable)
         return

@@ -13,7 +13,7 @@ from __future__ import annotations
 import signal
 import sys
 
-from vimiqp.errors import EXIT_INTERRUPTED, EXIT_TERMINATED, Terminated, raise_terminated
+from vimiqp.errors import Terminated, raise_terminated, signal_exit
 
 
 def main() -> None:
@@ -22,10 +22,8 @@ def main() -> None:
     signal.signal(signal.SIGTERM, raise_terminated)
     try:
         from vimiqp.cli.main import cli
-    except KeyboardInterrupt:
-        _leave("interrupted", EXIT_INTERRUPTED)
-    except Terminated:
-        _leave("terminated", EXIT_TERMINATED)
+    except (KeyboardInterrupt, Terminated) as exc:
+        _leave(*signal_exit(exc))
     cli()
 
 
