@@ -141,7 +141,9 @@ def test_cli_contacts_rejects_a_motion_that_misses_the_goal(tmp_path: Path) -> N
     result = CliRunner().invoke(cli, ["contacts", str(SCENARIOS / "unpeg.yaml"), str(motion),
                                       "--out", str(tmp_path), "-q"])
     assert result.exit_code == 2
-    assert "must end at the goal pose" in result.stderr
+    # the unpeg's goal (0.6, 0.08, -90 deg) and where the two legs end, as plain numbers
+    assert "must end at the goal pose (0.6, 0.08, -1.5708)" in result.stderr
+    assert "it ends at (-0.19, 0.3, 0)" in result.stderr and "np." not in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
 
 

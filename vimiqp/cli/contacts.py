@@ -111,6 +111,12 @@ def _anchored(legs: list[np.ndarray], path: Path, scenario: Scenario) -> list[np
     """The motion must end at the goal (plan-format rule 1)."""
     goal = np.array(scenario.goal.as_tuple())
     if not legs or np.max(np.abs(legs[-1][-1] - goal)) > POSE_TOLERANCE:
+        found = f"ends at {_pose_text(legs[-1][-1])}" if legs else "has no poses"
         raise MotionFileError(f"{path}: the motion must end at the goal pose "
-                                 f"{tuple(goal.round(6))}")
+                              f"{_pose_text(goal)} (x, y in m, theta in rad; it {found})")
     return legs
+
+
+def _pose_text(pose: np.ndarray) -> str:
+    """``(x, y, theta)`` as plain numbers (6 significant digits), not numpy reprs."""
+    return "(" + ", ".join(f"{float(v):.6g}" for v in pose) + ")"
