@@ -35,8 +35,9 @@ SIGNAL_EXITS: dict[int, tuple[str, int]] = {signal.SIGINT: ("interrupted", EXIT_
 
 def signal_exit(exc: BaseException) -> tuple[str, int]:
     """The line and exit status of the signal ``exc`` (a KeyboardInterrupt or
-    ``Terminated``) unwinds from."""
-    return SIGNAL_EXITS[SIGNAL_OF[type(exc)]]
+    ``Terminated``, or a subclass of either) unwinds from."""
+    number = next(n for kind, n in SIGNAL_OF.items() if isinstance(exc, kind))
+    return SIGNAL_EXITS[number]
 
 
 class VimiqpError(Exception):

@@ -183,8 +183,13 @@ class _SignalWhileImporting:
             raise self.raised
 
 
+class _LibraryInterrupt(KeyboardInterrupt):
+    """A library's own KeyboardInterrupt subclass: still the user's Ctrl-C."""
+
+
 @pytest.mark.parametrize(("raised", "status", "line"), [
     (KeyboardInterrupt(), 130, "vimiqp: interrupted"),
+    (_LibraryInterrupt(), 130, "vimiqp: interrupted"),
     (Terminated(), 143, "vimiqp: terminated"),
 ])
 def test_the_entry_answers_a_signal_during_the_import(
