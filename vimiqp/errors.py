@@ -33,10 +33,17 @@ SIGNAL_EXITS: dict[int, tuple[str, int]] = {signal.SIGINT: ("interrupted", EXIT_
                                             signal.SIGTERM: ("terminated", EXIT_TERMINATED)}
 
 
+def signal_number(exc: BaseException | None) -> int | None:
+    """The signal ``exc`` unwinds from (a KeyboardInterrupt or ``Terminated``, or a
+    subclass of either), or None for any other exception."""
+    return next((n for kind, n in SIGNAL_OF.items() if isinstance(exc, kind)), None)
+
+
 def signal_exit(exc: BaseException) -> tuple[str, int]:
-    """The line and exit status of the signal ``exc`` (a KeyboardInterrupt or
-    ``Terminated``, or a subclass of either) unwinds from."""
-    number = next(n for kind, n in SIGNAL_OF.items() if isinstance(exc, kind))
+    """The line and exit status of the signal ``exc`` unwinds from (``signal_number``)."""
+    number = signal_number(exc)
+    if number is None:
+        raise ValueError(f"not a signal's exception: {exc!r}")
     return SIGNAL_EXITS[number]
 
 

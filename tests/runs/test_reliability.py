@@ -250,14 +250,16 @@ def test_a_batch_worker_whose_sigterm_is_lost_still_ends() -> None:
     assert child.exitcode == EXIT_TERMINATED
 
 
-@pytest.mark.parametrize(("lost", "number"), [(KeyboardInterrupt(), signal.SIGINT),
-                                              (Terminated(), signal.SIGTERM)])
+@pytest.mark.parametrize(("lost", "number", "raised"), [
+    (KeyboardInterrupt(), signal.SIGINT, KeyboardInterrupt),
+    (_LibraryInterrupt(), signal.SIGINT, KeyboardInterrupt),
+    (Terminated(), signal.SIGTERM, Terminated)])
 def test_a_signal_lost_in_a_finalizer_is_sent_again_to_the_command(
-        lost: BaseException, number: int) -> None:
+        lost: BaseException, number: int, raised: type[BaseException]) -> None:
     """The command's handlers see the signal a second time, and its exception is raised in
     ordinary code, well before the 5 s wait ends."""
     started = time.monotonic()
-    with pytest.raises(type(lost)):
+    with pytest.raises(raised):
         with _watching_interrupts() as seen:
             _lose_in_a_finalizer_then_wait(lost)
     assert seen.number == number and time.monotonic() - started < 4.0

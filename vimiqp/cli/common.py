@@ -22,13 +22,13 @@ from rich.logging import RichHandler
 
 from vimiqp.errors import (
     SIGNAL_EXITS,
-    SIGNAL_OF,
     OutputError,
     SolverError,
     Terminated,
     VimiqpError,
     raise_terminated,
     signal_exit,
+    signal_number,
 )
 from vimiqp.options import MAX_SEED, MAX_TIME_LIMIT
 
@@ -176,7 +176,7 @@ def _signal_again_if_lost(previous_hook: Callable[[Any], None], unraisable: Any)
     and the command went on as if never signalled (CI, session 15; a batch worker under
     load, session 20). The same signal is sent to the main thread again a moment later,
     from another thread, so that its handler raises in ordinary code."""
-    number = SIGNAL_OF.get(type(unraisable.exc_value))
+    number = signal_number(unraisable.exc_value)
     if number is None:
         previous_hook(unraisable)
         return
