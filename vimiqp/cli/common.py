@@ -96,10 +96,6 @@ class _Signalled:
 
     number: int | None = None
 
-    def fail(self) -> None:
-        """The line and status of that signal."""
-        fail(*SIGNAL_EXITS[self.number if self.number is not None else signal.SIGINT])
-
 
 def _reported(func: Callable[..., Any], signalled: _Signalled, *args: Any,
               **kwargs: Any) -> Any:
@@ -114,7 +110,7 @@ def _reported(func: Callable[..., Any], signalled: _Signalled, *args: Any,
         # while it initialises a module (seen in CI, session 20, for scipy's HiGHS). Once
         # a signal has come, that is the signal's line and status, not a traceback.
         if signalled.number is not None:
-            signalled.fail()
+            fail(*SIGNAL_EXITS[signalled.number])
         _fail_with(exc)
 
 
