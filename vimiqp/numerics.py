@@ -14,10 +14,11 @@ numpy) sets ``OPENBLAS_CORETYPE`` to Nehalem (SSE4.2: numpy's own baseline, so e
 machine that runs numpy runs it) and switches numpy's dispatch above its baseline off
 (``NPY_DISABLE_CPU_FEATURES``). Both are environment variables read once, when numpy
 and scipy load their libraries: set beforehand they also reach the processes a batch
-starts. A value the user set is kept. HiGHS has no CPU dispatch (the highspy module holds
-no AVX instructions), and shapely's GEOS none either. Left machine-dependent: libm's
-``sin`` and ``cos`` choose an FMA variant on CPUs that have FMA (every x86-64 CPU since
-2013), and another architecture (ARM) has other kernels altogether.
+starts. Other values in the environment are replaced (logged). HiGHS has no CPU
+dispatch (the highspy module holds no AVX instructions), and shapely's GEOS none either.
+Left machine-dependent: libm's ``sin`` and ``cos`` choose an FMA variant on CPUs that
+have FMA (every x86-64 CPU since 2013), and another architecture (ARM) has other kernels
+altogether.
 """
 
 from __future__ import annotations
@@ -43,8 +44,13 @@ def pins_apply() -> bool:
 
 
 def pin_kernels() -> None:
-    """Set the kernel pins in ``os.environ`` (where not set already) on x86-64; warn, and
-    change nothing, if numpy was imported before: its kernels are chosen by then."""
+    """Set the kernel pins in ``os.environ`` on x86-64, replacing other values the
+    environment holds (logged); warn, and change nothing, if numpy was imported before:
+    its kernels are chosen by then.
+
+    Why replaced, not kept: a shell or a machine image may set ``OPENBLAS_CORETYPE`` for
+    other programs (session 22's 2-core EPYC had ``Haswell`` set machine-wide), and then
+    every plan of the regression differed from the same commit's plans elsewhere."""
     if not pins_apply():
         return
     if "numpy" in sys.modules:
@@ -54,7 +60,12 @@ def pin_kernels() -> None:
                         "'Determinism across machines')")
         return
     for key, value in PINNED.items():
-        os.environ.setdefault(key, value)
+        found = os.environ.get(key)
+        if found is not None and found != value:
+            log.info("%s=%s in the environment replaced by %s, so that plans are the same "
+                     "on every machine (docs/design.md, 'Determinism across machines')",
+                     key, found, value)
+        os.environ[key] = value
 
 
 def kernels() -> dict[str, object]:

@@ -3,6 +3,11 @@
 
 from __future__ import annotations
 
+import json
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -29,3 +34,16 @@ def test_a_pose_transform_rounds_every_product() -> None:
     plain = np.array([[p[0] * rotation[0, j] + p[1] * rotation[1, j] for j in range(2)]
                       for p in points])
     assert np.array_equal(points @ rotation, plain)
+
+
+@x86
+def test_kernels_set_elsewhere_in_the_environment_are_replaced() -> None:
+    """A machine image that sets OpenBLAS's core for other programs (session 22's EPYC had
+    OPENBLAS_CORETYPE=Haswell) and numpy's dispatch on: a process importing vimiqp first
+    still runs the pinned kernels, so its plans are those of every other machine."""
+    env = {**os.environ, "OPENBLAS_CORETYPE": "Haswell", "NPY_DISABLE_CPU_FEATURES": ""}
+    code = ("import vimiqp, json; from vimiqp.numerics import kernels; "
+            "print(json.dumps(kernels()))")
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                         text=True, check=True, timeout=120)
+    assert json.loads(out.stdout) == {"openblas_core": OPENBLAS_CORE, "numpy_dispatch": []}
