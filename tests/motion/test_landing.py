@@ -18,7 +18,7 @@ from shapely.geometry import Point, Polygon, box
 from tests.scenes import BOX, square_scenario
 from vimiqp.geometry.collision import free_space, object_polygon, penetration_depth
 from vimiqp.geometry.polygons import to_world
-from vimiqp.motion.proposals import Edge, EdgeTries
+from vimiqp.motion.proposals import Edge, EdgeTries, with_rest
 from vimiqp.motion.sampling import (
     LANDING_PRECISION,
     MOTION_TOLERANCE,
@@ -143,6 +143,22 @@ def test_landing_then_pivot_keeps_a_corner_on_the_floor() -> None:
                            corner, atol=1e-9)
     assert motion.target[2] == pytest.approx(TURN)
     assert TURNED.polygon.buffer(1e-9).covers(Point(motion.target[:2]))
+
+
+def test_a_landing_rests_on_the_floor_not_in_the_air() -> None:
+    """The odd try of a landing rests where the square touches down, with the floor
+    carrying it, so a finger under it can get out before the turn; the rest in the air
+    that other tries take would hold it on the fingers alone."""
+    motion = _tries(IN_AIR, TURNED).motion(9)
+    assert motion is not None
+    knots = with_rest(IN_AIR, motion, 4)
+    down = knots[:motion.rest_at]
+    assert np.allclose(down[:, 0], IN_AIR[0]) and np.all(np.diff(down[:, 1]) < 0)
+    rest = knots[motion.rest_at:motion.rest_at + 4]
+    assert np.allclose(rest, down[-1], atol=0) and rest[0][1] == pytest.approx(0.1, abs=1e-9)
+    assert supported(free_space(BOX), SHAPE, tuple(rest[0]), SNAP)
+    assert np.array_equal(knots[motion.rest_at + 4:], motion.poses[motion.rest_at:])
+    assert not np.allclose(knots[0], IN_AIR)  # it starts moving at once
 
 
 def test_landing_on_a_goal_edge_sets_down_and_slides_to_the_goal() -> None:

@@ -20,8 +20,8 @@ from tests.scenes import BOX, square_scenario
 from vimiqp.finger_limits import FingerLimits
 from vimiqp.geometry.collision import free_space
 from vimiqp.geometry.polygons import to_world
-from vimiqp.motion.proposals import Edge, EdgeTries, paced_for_fingers
-from vimiqp.motion.sampling import Motion
+from vimiqp.motion.proposals import Edge, EdgeTries, paced_for_fingers, with_rest
+from vimiqp.motion.sampling import Motion, supported
 from vimiqp.motion.try_order import pivot_first
 from vimiqp.options import PlannerOptions
 from vimiqp.roadmap import Region
@@ -195,6 +195,27 @@ def test_supports_turn_about_the_ledge_corner_resting_pose_first() -> None:
                                for p in turning)
         assert motion.target[2] == pytest.approx(TURN)
         assert TURNED.polygon.covers(Point(motion.target[:2]))
+
+
+def test_a_support_reached_from_the_air_is_where_the_odd_try_rests() -> None:
+    """support0 from the air: the square is carried onto the ledge, then turned about its
+    corner. Its odd try rests on the ledge (three still knots at the support pose, where
+    the ledge carries the square), not in the air before the approach; from a pose that
+    rests already the rest stays at the start."""
+    tries = _tries(IN_AIR, environment=LEDGE)
+    motion = tries.motion(1)
+    assert motion is not None and motion.rest_at > 0
+    knots = with_rest(IN_AIR, motion, 3)
+    assert len(knots) == len(motion.poses) + 3
+    assert np.array_equal(knots[:motion.rest_at], motion.poses[:motion.rest_at])
+    rest = knots[motion.rest_at:motion.rest_at + 3]
+    assert np.allclose(rest, motion.via, atol=1e-12)  # the support pose, three times
+    assert supported(free_space(LEDGE), square_scenario().object, tuple(rest[0]), 1e-3)
+    assert np.array_equal(knots[motion.rest_at + 3:], motion.poses[motion.rest_at:])
+    straight = _tries(IN_AIR, there=RIGHT).motion(1)  # no support on the way: rests first
+    assert straight is not None and straight.rest_at == 0
+    assert np.array_equal(with_rest(IN_AIR, straight, 2),
+                          np.vstack([[IN_AIR, IN_AIR], straight.poses]))
 
 
 def test_pivot_on_the_floor_keeps_a_bottom_vertex_in_place() -> None:

@@ -46,7 +46,8 @@ from vimiqp.motion.try_order import goal_first, own_region_first, pivot_first
 from vimiqp.options import MAX_TIME_SCALE, PlannerOptions
 from vimiqp.scenario import Scenario
 
-__all__ = ["Edge", "EdgeTries", "paced_for_fingers", "propose", "regrasp_steps", "settled"]
+__all__ = ["Edge", "EdgeTries", "paced_for_fingers", "propose", "regrasp_steps", "settled",
+           "with_rest"]
 
 log = logging.getLogger(__name__)
 
@@ -189,7 +190,21 @@ def settled(edge: Edge, current: Pose3, motion: Motion | None) -> Motion | None:
     moved = float(np.max(np.abs(poses - motion.poses))) if len(poses) else 0.0
     log.debug("motion settled: knots moved by at most %.2e", moved)
     return Motion(poses, motion.via, tuple(float(v) for v in poses[-1]),  # type: ignore[arg-type]
-                  motion.kind)
+                  motion.kind, motion.rest_at)
+
+
+def with_rest(current: Pose3, motion: Motion, rest_steps: int) -> np.ndarray:
+    """The knots of ``motion`` (K x 3, world frame) with ``rest_steps`` copies of its rest
+    pose inserted after its first ``motion.rest_at`` knots: the starting pose ``current``
+    when that is 0, else the knot where the motion first sets the object on a support.
+    Why there: held in the air, two point fingers carry the whole weight and cannot change
+    their grasp, so a rest in the air lets no finger move (4 % of such rested tries were
+    accepted, docs/performance.md); resting on the support, the environment carries part
+    of the weight while a finger moves (paper Sec. V's alternating sticking contacts)."""
+    at = motion.rest_at
+    pose = np.asarray(current, dtype=float) if at == 0 else motion.poses[at - 1]
+    rest = np.repeat(pose.reshape(1, 3), rest_steps, axis=0)
+    return np.vstack([motion.poses[:at], rest, motion.poses[at:]]).reshape(-1, 3)
 
 
 def _try_order(edge: Edge, current: Pose3) -> tuple[str, ...]:
@@ -250,8 +265,13 @@ def _support_pivot(edge: Edge, current: Pose3, rank: int) -> Motion | None:
         if turn is None:
             continue
         if found == rank:
-            poses = turn.poses if approach is None else np.vstack([approach.poses, turn.poses])
-            return Motion(poses, support, turn.target, "pivot")
+            if approach is None:  # already there: the rest is at the support too
+                return Motion(turn.poses, support, turn.target, "pivot")
+            # from the air, an odd try rests on the corner, not before the approach
+            rest_at = 0 if supported(edge.free, shape, current, o.contact_snap) \
+                else len(approach.poses)
+            return Motion(np.vstack([approach.poses, turn.poses]), support, turn.target,
+                          "pivot", rest_at)
         found += 1
     return None
 
@@ -278,7 +298,9 @@ def _land(edge: Edge, current: Pose3) -> Motion | None:
         rest = _slide(edge, drop)
     if rest is None:
         return None
-    return Motion(np.vstack([down.poses, rest.poses]), drop, rest.target, "pivot")
+    # an odd try rests where the object touches down (``with_rest``), not in the air
+    return Motion(np.vstack([down.poses, rest.poses]), drop, rest.target, "pivot",
+                  rest_at=len(down.poses))
 
 
 def _ground(edge: Edge, current: Pose3) -> Motion | None:

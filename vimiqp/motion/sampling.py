@@ -38,12 +38,17 @@ LANDING_PRECISION = 1e-7  # m: how close a lowered object comes to what it lands
 
 @dataclass(frozen=True)
 class Motion:
-    """New knots (K x 3, world frame, metres and radians), excluding the starting pose."""
+    """New knots (K x 3, world frame, metres and radians), excluding the starting pose.
+    ``rest_at``: how many of them come before the rest of an odd try (the planner's
+    regrasp, ``proposals.with_rest``): 0 rests at the starting pose; a motion from the air
+    that first sets the object on a support rests there, where the environment carries it
+    while the fingers move."""
 
     poses: np.ndarray
     via: Pose3
     target: Pose3
     kind: SampleKind
+    rest_at: int = 0
 
 
 def sample_target(overlap: BaseGeometry, current: Pose3, theta: float, attempt: int,

@@ -19,7 +19,13 @@ import numpy as np
 from vimiqp.contact import CtoResult
 from vimiqp.geometry.collision import free_space
 from vimiqp.geometry.surfaces import settle_poses, world_surfaces
-from vimiqp.motion.proposals import Edge, EdgeTries, paced_for_fingers, regrasp_steps
+from vimiqp.motion.proposals import (
+    Edge,
+    EdgeTries,
+    paced_for_fingers,
+    regrasp_steps,
+    with_rest,
+)
 from vimiqp.options import PlannerOptions
 from vimiqp.planfile import FinalCto, Plan, PlanStats, RoadmapStats, SearchStats
 from vimiqp.roadmap import (
@@ -317,7 +323,8 @@ def _try_edge(search: Search, i: int, j: int, goal: bool,
         if motion is None:
             search.failures["collision"] += 1
             continue
-        # Odd tries rest the object first, so fingers can regrasp before it moves.
+        # Odd tries rest the object first (or where it first touches down, from the air),
+        # so fingers can regrasp before it moves on.
         dwell = regrasp_steps(search.scenario, search.options) if attempt % 2 else 0
         # A motion no forces can balance at some knot never goes to the contact level.
         motion = screened(search.scenario, search.options, tries, attempt, motion,
@@ -325,7 +332,7 @@ def _try_edge(search: Search, i: int, j: int, goal: bool,
         if motion is None:
             search.failures[SCREENED_OUT] += 1
             continue
-        search.trajectory.extend(np.array([current] * dwell + list(motion.poses)))
+        search.trajectory.extend(with_rest(current, motion, dwell))
         if check_contacts(search, length, goal):
             arrived = j if goal else tries.edge.arrival_index(motion.target)
             _report(search, i, arrived, attempt)

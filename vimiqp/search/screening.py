@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vimiqp.contact.screen import screen_motion
-from vimiqp.motion.proposals import EdgeTries
+from vimiqp.motion.proposals import EdgeTries, with_rest
 from vimiqp.motion.sampling import Motion
 from vimiqp.options import PlannerOptions
 from vimiqp.planfile import ScreenStats
@@ -49,18 +49,17 @@ class ScreenTally:
 def screened(scenario: Scenario, options: PlannerOptions, tries: EdgeTries, attempt: int,
              motion: Motion, history: np.ndarray, dwell: int,
              tally: ScreenTally) -> Motion | None:
-    """``motion`` (or a slower one along its path) if it passes the screen after
-    ``dwell`` rest knots at the current pose; None if it fails. ``history`` is the
-    trajectory's last poses (at most two, the current pose last), so that the knots'
-    finite differences are the contact level's."""
+    """``motion`` (or a slower one along its path) if it passes the screen with
+    ``dwell`` rest knots where the motion rests (``with_rest``); None if it fails.
+    ``history`` is the trajectory's last poses (at most two, the current pose last), so
+    that the knots' finite differences are the contact level's."""
     if not options.screen_knots:
         return motion
     t0 = time.perf_counter()
     try:
         scale = 1.0
         for retime in range(options.screen_retimes + 1):
-            rest = np.repeat(history[-1:], dwell, axis=0)
-            poses = np.vstack([history, rest, motion.poses])
+            poses = np.vstack([history, with_rest(tuple(history[-1]), motion, dwell)])
             verdict = screen_motion(scenario, poses, len(history), options)
             tally.knots += verdict.knots
             if verdict.passed:
