@@ -265,13 +265,12 @@ def _support_pivot(edge: Edge, current: Pose3, rank: int) -> Motion | None:
         if turn is None:
             continue
         if found == rank:
-            if approach is None:  # already there: the rest is at the support too
+            if approach is None:  # already there: the start is the support
                 return Motion(turn.poses, support, turn.target, "pivot")
             # from the air, an odd try rests on the corner, not before the approach
-            rest_at = 0 if supported(edge.free, shape, current, o.contact_snap) \
-                else len(approach.poses)
+            airborne = not supported(edge.free, shape, current, o.contact_snap)
             return Motion(np.vstack([approach.poses, turn.poses]), support, turn.target,
-                          "pivot", rest_at)
+                          "pivot", len(approach.poses) if airborne else 0)
         found += 1
     return None
 
