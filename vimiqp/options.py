@@ -24,6 +24,7 @@ MAX_DT = 10.0  # seconds
 MAX_TIME_LIMIT = 1e6  # seconds (11.6 days)
 MAX_CONTACT_DISTANCE = 1e-4  # m: a force acts only where bodies are this close
 MAX_TORQUE_RESIDUAL = 1e-6  # of m g R: the torque balance every accepted window keeps
+ENVELOPE_ENCODINGS = ("pieces", "log")  # how the McCormick envelope's piece is chosen
 
 # Every field's range, checked on construction (``PlannerOptions.__post_init__``).
 WHOLE_RANGES: dict[str, tuple[int, int]] = {
@@ -35,7 +36,8 @@ WHOLE_RANGES: dict[str, tuple[int, int]] = {
     "window": (0, 1000), "wide_window": (0, 1000), "dwell_steps": (0, 1000),
     "chunk_steps": (1, 1000), "mip_node_limit": (1, 10**9), "sweep_rounds": (0, 100),
     "screen_retimes": (0, 5), "envelope_refinements": (0, 100),
-    "edge_rejections": (0, MAX_SAMPLES), "edge_resamples": (0, MAX_SAMPLES)}
+    "edge_rejections": (0, MAX_SAMPLES), "edge_resamples": (0, MAX_SAMPLES),
+    "arrival_regrasps": (0, MAX_SAMPLES)}
 POSITIVE = ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rotation",
             "contact_tolerance", "slip_speed", "torque_tolerance", "time_scale")
 NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", "p_edge",
@@ -65,7 +67,16 @@ class PlannerOptions:
     # a backtracked deterministic motion's edge goes on with its next kind of motion, not
     # only a random one's (search/forward.py, docs/design.md "Edges resampled")
     resample_deterministic: bool = False
+    # times a backtracked region's arriving motion is solved again with its last grasp
+    # forbidden, before the region is given up (0: never; search/forward.py, _regrasp).
+    # Off: 1 solved 29 of the 40 suite tasks against 27, but cost the corridor 5 calls and
+    # the peg's seed 1 at 60 s (docs/performance.md, "Arrival regrasps")
+    arrival_regrasps: int = 0
     mccormick_segments: int = 12
+    # how the envelope's piece is chosen (contact/model.py, add_envelope): "pieces", one
+    # binary per piece (locally ideal), or "log", ceil(log2 pieces) binaries encoding it
+    # (equal pieces only; the same relaxation once the binaries are integral)
+    envelope_encoding: str = "pieces"
     seed: int = 0
     time_limit: float = 120.0
     # --- solver ---
@@ -166,6 +177,8 @@ class PlannerOptions:
                self.solver)
         _check(self.successor_order in ("value", "random"), "successor_order",
                "'value' or 'random'", self.successor_order)
+        _check(self.envelope_encoding in ENVELOPE_ENCODINGS, "envelope_encoding",
+               "'pieces' or 'log'", self.envelope_encoding)
         _check(self.p_inside + self.p_edge <= 1, "p_inside/p_edge",
                "probabilities summing to at most 1", (self.p_inside, self.p_edge))
 

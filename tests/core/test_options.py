@@ -12,7 +12,8 @@ from vimiqp import options as options_module
 from vimiqp.errors import OptionsError, VimiqpError
 from vimiqp.options import PlannerOptions
 
-CHECKED_ELSEWHERE = {"slice_range", "solver", "successor_order"}  # checked one by one
+# checked one by one
+CHECKED_ELSEWHERE = {"slice_range", "solver", "successor_order", "envelope_encoding"}
 
 
 def test_every_field_has_a_stated_range() -> None:
@@ -31,6 +32,7 @@ def test_every_field_has_a_stated_range() -> None:
     ("finger_radius", -1e-3), ("weight_force", math.nan), ("facet_margin", 0.5),
     ("exact_polish", 1), ("incremental", "yes"),
     ("solver", ""), ("successor_order", "best"), ("slice_range", (1.0, 0.0)),
+    ("envelope_encoding", "bits"), ("arrival_regrasps", -1),
 ])
 def test_a_bad_value_is_an_options_error_naming_the_field(name: str, value: object) -> None:
     with pytest.raises(OptionsError, match=rf"planner\.{name}: expected .* \(got ") as info:

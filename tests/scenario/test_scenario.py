@@ -140,6 +140,9 @@ def test_planner_block_maps_to_options_in_radians():
     assert (options.dt, options.seed, options.time_limit) == (0.05, 7, 30.0)
     assert options.screen_knots  # on unless the file switches it off (issue #17)
     assert not parse_scenario(text + "  screen_knots: false\n", "p.yaml").planner.screen_knots
+    assert options.envelope_encoding == "pieces"  # one binary per piece unless the file asks
+    log = parse_scenario(text + "  envelope_encoding: log\n", "p.yaml").planner
+    assert log.envelope_encoding == "log"
     assert (options.plan_cost, options.plan_cost_rounds) == (True, 0)  # issue #16
     whole = parse_scenario(text + "  plan_cost: false\n  plan_cost_rounds: 3\n", "p.yaml")
     assert (whole.planner.plan_cost, whole.planner.plan_cost_rounds) == (False, 3)
@@ -244,6 +247,8 @@ BAD_EDITS = [
      "at least 1"),
     ("mccormick", "goal:", "planner: {mccormick_segments: 0}\ngoal:",
      "planner.mccormick_segments", "at least 1"),
+    ("envelope encoding", "goal:", "planner: {envelope_encoding: binary}\ngoal:",
+     "planner.envelope_encoding", "expected one of pieces, log (got 'binary')"),
     ("time_limit", "goal:", "planner: {time_limit: -5}\ngoal:", "planner.time_limit", "positive"),
     ("negative seed", "goal:", "planner: {seed: -1}\ngoal:", "planner.seed", "at least 0"),
     ("screen not a flag", "goal:", "planner: {screen_knots: 1}\ngoal:", "planner.screen_knots",

@@ -27,7 +27,9 @@ def roadmap() -> Roadmap:
 
 def _search(roadmap: Roadmap, resamples: int) -> forward.Search:
     scenario = square_scenario()
-    options = scenario.planner.with_overrides(edge_resamples=resamples, edge_rejections=0)
+    # no arrival regrasps (tests/search/test_regrasp.py): the stub stores no contacts
+    options = scenario.planner.with_overrides(edge_resamples=resamples, edge_rejections=0,
+                                              arrival_regrasps=0)
     search = forward.Search(scenario, options, roadmap, value_iteration(roadmap),
                             np.random.default_rng(0), math.inf, None,
                             free=free_space(scenario.environment))

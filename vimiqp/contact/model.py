@@ -13,10 +13,13 @@ replaces (CT2).
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pyomo.environ as pyo
 
 from vimiqp.contact.handles import ModelHandles
+from vimiqp.contact.model_envelope import add_envelope
 from vimiqp.contact.model_free_space import add_free_space
 from vimiqp.contact.model_limits import add_finger_limits
 from vimiqp.contact.problem import CtoProblem
@@ -35,6 +38,7 @@ def build_model(problem: CtoProblem) -> ModelHandles:
     add_envelope(m, problem)
     add_dynamics(m, problem)
     add_symmetry_breaking(m, problem)
+    add_forbidden_grasps(m, problem)
     if problem.with_cost:
         add_cost(m, problem)
     else:
@@ -129,53 +133,6 @@ def add_environment_forces(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa
             m.ground_disc.add(d[0] * m.gx[g] + d[1] * m.gy[g] <= h * P.ground[g].bound)
 
 
-def add_envelope(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
-    """Piecewise McCormick envelope of w = s * g (CT2, [18]), locally ideal form: one
-    binary per piece of s, chosen only while in contact and kept across a sticking episode."""
-    edges = list(P.envelope_edges)  # Python floats (see add_finger_contact)
-    K = len(edges) - 1  # noqa: N806
-    lo, hi = edges[0], edges[-1]
-    g_max = float(np.max(P.facet_length)) * P.max_normal_force
-    m.K = pyo.Set(initialize=range(K))
-    m.y = pyo.Var(m.C, m.S, m.K, domain=pyo.Binary)
-    m.sk = pyo.Var(m.C, m.S, m.K, bounds=(0.0, hi))
-    m.gk = pyo.Var(m.C, m.S, m.K, bounds=(0.0, g_max))
-    m.wk = pyo.Var(m.C, m.S, m.K, bounds=(0.0, g_max * hi))
-    m.env = pyo.ConstraintList()
-    for c in m.C:
-        for t in m.S:
-            m.env.add(sum(m.y[c, t, k] for k in m.K) == m.contact[c, t])
-            m.env.add(sum(m.sk[c, t, k] for k in m.K) == m.s[c, t] - lo * (1 - m.contact[c, t]))
-            g = sum(float(P.facet_length[f]) * m.fn[c, f, t] for f in m.F)
-            m.env.add(sum(m.gk[c, t, k] for k in m.K) == g)
-            for k in m.K:
-                _mccormick_piece(m, c, t, k, edges[k], edges[k + 1], g_max)
-    _tie_pieces(m, P, edges)
-
-
-def _mccormick_piece(m, c, t, k, lo: float, hi: float, g_max: float) -> None:
-    y, s, g, w = m.y[c, t, k], m.sk[c, t, k], m.gk[c, t, k], m.wk[c, t, k]
-    m.env.add(s >= lo * y)
-    m.env.add(s <= hi * y)
-    m.env.add(g <= g_max * y)
-    m.env.add(w >= lo * g)
-    m.env.add(w >= hi * g + g_max * s - hi * g_max * y)
-    m.env.add(w <= hi * g)
-    m.env.add(w <= lo * g + g_max * s - lo * g_max * y)
-
-
-def _tie_pieces(m: pyo.ConcreteModel, P: CtoProblem, edges: list[float]) -> None:  # noqa: N803
-    """While sticking, s does not move, so neither does its piece (removes symmetry)."""
-    steps = list(m.S)
-    for c in m.C:
-        for t, u in zip(steps, steps[1:], strict=False):
-            for k in m.K:
-                m.env.add(m.y[c, u, k] >= m.y[c, t, k] + m.contact[c, u] - 1)
-        if P.boundary is not None and P.boundary.facet[c] is not None:
-            k0 = int(np.clip(np.searchsorted(edges, P.boundary.s[c]) - 1, 0, len(edges) - 2))
-            m.env.add(m.y[c, steps[0], k0] >= m.contact[c, steps[0]])
-
-
 def add_dynamics(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
     """CT1-CT2: quasi-dynamic force and torque balance about the centre of mass."""
     normal, tangent = P.facet_normal.tolist(), P.facet_tangent.tolist()  # Python floats
@@ -253,6 +210,27 @@ def add_symmetry_breaking(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa:
         return sum(f * m.T[c, f, t0] for f in m.F) + nf * (1 - m.contact[c, t0])
 
     m.symmetry = pyo.Constraint(range(P.fingers - 1), rule=lambda m, c: rank(c) <= rank(c + 1))
+
+
+def add_forbidden_grasps(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
+    """No-good cuts on the last step's grasp (a search device, not the paper's model):
+    sum_c [finger c holds its facet of G] <= C - 1 for each forbidden grasp G (a facet
+    per finger, None: off), and for its permutations where the fingers are
+    interchangeable. Every other schedule stays feasible."""
+    if not P.forbidden_grasps:
+        return
+    t = len(P.poses) - 1
+    grasps = set(P.forbidden_grasps)
+    if not P.limits.distinguishes_fingers:
+        grasps |= {tuple(g) for grasp in P.forbidden_grasps
+                   for g in itertools.permutations(grasp)}
+
+    def holds(c: int, facet: int | None):
+        return 1 - m.contact[c, t] if facet is None else m.T[c, facet, t]
+
+    m.forbidden_grasps = pyo.ConstraintList()
+    for grasp in sorted(grasps, key=str):
+        m.forbidden_grasps.add(sum(holds(c, f) for c, f in enumerate(grasp)) <= P.fingers - 1)
 
 
 def add_cost(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803

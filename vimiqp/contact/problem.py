@@ -99,6 +99,9 @@ class CtoProblem:
     # its mccormick_segments equal ones, for every finger and step: added by solve_cto
     # where the envelope's torques were not exact and the polish found none
     envelope_breaks: tuple[float, ...] = ()
+    # grasps (each finger's facet, None: off) that the last optimised step may not hold: the
+    # arrivals a backtracked search gave up on (search/forward.py, "Arrival regrasps")
+    forbidden_grasps: tuple[tuple[int | None, ...], ...] = ()
 
     @property
     def steps(self) -> range:

@@ -81,8 +81,10 @@ class Block:
             self.fail(name, "expected a string", value)
         return value
 
-    def choice(self, name: str, options: Sequence[str]) -> str:
-        value = self.data.get(name)
+    def choice(self, name: str, options: Sequence[str], default: Any = _MISSING) -> str:
+        value = self.data.get(name, default)
+        if value is None and default is not _MISSING:
+            return str(default)  # an optional key left empty
         if value not in options:
             close = difflib.get_close_matches(str(value), options, n=1)
             hint = f"; did you mean '{close[0]}'?" if close else ""

@@ -18,6 +18,7 @@ from shapely.geometry import Polygon
 from vimiqp.errors import GeometryError, ScenarioError
 from vimiqp.geometry.collision import free_space, object_polygon, penetration_depth
 from vimiqp.options import (
+    ENVELOPE_ENCODINGS,
     MAX_DT,
     MAX_MCCORMICK_SEGMENTS,
     MAX_PLAN_COST_ROUNDS,
@@ -63,11 +64,12 @@ ENVIRONMENT_KEYS = ("boundary", "obstacles")
 FRICTION_KEYS = ("finger", "environment", "ground", "ground_support")
 GROUND_SUPPORTS = ("area", "vertices")
 FINGER_KEYS = ("count", "max_force", *LIMIT_KEYS)
-PLANNER_KEYS = ("slices", "slice_range", "dt", "max_samples", "mccormick_segments", "seed",
+PLANNER_KEYS = ("slices", "slice_range", "dt", "max_samples", "mccormick_segments",
+                "envelope_encoding", "seed",
                 "time_limit", "screen_knots", "plan_cost", "plan_cost_rounds",
                 "plan_cost_bound_steps", "land_samples", "ground_samples", "pivot_first",
                 "goal_first", "whole_motion_retry", "edge_rejections",
-                "edge_resamples", "resample_deterministic")
+                "edge_resamples", "resample_deterministic", "arrival_regrasps")
 
 
 def parse_scenario(text: str, source: str) -> Scenario:
@@ -178,6 +180,8 @@ def _planner(block: Block, defaults: PlannerOptions) -> PlannerOptions:
         max_samples=block.integer("max_samples", defaults.max_samples, lo=1, hi=MAX_SAMPLES),
         mccormick_segments=block.integer("mccormick_segments", defaults.mccormick_segments,
                                          lo=1, hi=MAX_MCCORMICK_SEGMENTS),
+        envelope_encoding=block.choice("envelope_encoding", ENVELOPE_ENCODINGS,
+                                       defaults.envelope_encoding),
         seed=block.integer("seed", defaults.seed, lo=0, hi=MAX_SEED),
         time_limit=block.number("time_limit", defaults.time_limit, positive=True,
                                 hi=MAX_TIME_LIMIT),
@@ -198,6 +202,8 @@ def _planner(block: Block, defaults: PlannerOptions) -> PlannerOptions:
                                      hi=MAX_SAMPLES),
         resample_deterministic=block.flag("resample_deterministic",
                                           defaults.resample_deterministic),
+        arrival_regrasps=block.integer("arrival_regrasps", defaults.arrival_regrasps, lo=0,
+                                       hi=MAX_SAMPLES),
     )
     try:
         return defaults.with_overrides(**values)

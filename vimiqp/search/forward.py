@@ -42,7 +42,7 @@ from vimiqp.search.screening import SCREENED_OUT, screened
 from vimiqp.search.state import OutOfTime, Progress, Search
 from vimiqp.search.trajectory import plan_from_trajectory
 from vimiqp.search.verdicts import exhausted_message, leg_verdict, rejections
-from vimiqp.search.windows import check_contacts
+from vimiqp.search.windows import check_contacts, regrasp_arrival
 
 log = logging.getLogger(__name__)
 
@@ -51,6 +51,11 @@ log = logging.getLogger(__name__)
 # apart (the corridor), and from about the same pose the rest fails again
 # (docs/design.md, "Edges resampled").
 RESAMPLE_SPACING = 0.1
+# A backtracked region is arrived at again with another grasp only if at most this many
+# levels of regions were searched below it (``_regrasp``): 1 lets a region whose successor
+# was a dead end arrive again (pivot-corner-03: solved, exhausted without), and keeps the
+# corridor from searching its deep subtrees twice (docs/performance.md, session 23).
+REGRASP_HEIGHT = 1
 
 
 @dataclass
@@ -79,6 +84,10 @@ class _Frame:
     tried: set[int] = field(default_factory=set)
     resume: dict[int, _EdgeRun] = field(default_factory=dict)
     via: tuple[int, _EdgeRun] | None = None
+    # the grasps of the arrival's last step given up on (``_regrasp``), and the height of
+    # the subtree searched below it (0: no motion out of it was accepted)
+    given_up_grasps: tuple[tuple[int | None, ...], ...] = ()
+    height: int = 0
 
 
 def plan(scenario: Scenario, options: PlannerOptions | None = None,
@@ -234,13 +243,45 @@ def _expand(search: Search, stack: list[_Frame]) -> _Frame | None:
 
 def _backtrack(search: Search, stack: list[_Frame]) -> None:
     """Pop the region and its motion; the parent goes on with the edge that reached it
-    (its next motions: ``_resample``), or else with its other successors."""
+    (its next motions: ``_resample``), or else with its other successors. First, the
+    same motion may arrive again with another grasp (``_regrasp``)."""
     frame = stack.pop()
+    if stack:
+        stack[-1].height = max(stack[-1].height, frame.height + 1)
+    if stack and _regrasp(search, stack, frame):
+        return
     if stack:
         if not _resample(search, stack, frame):
             search.dead.add((tuple(f.region for f in stack), frame.region))
         search.trajectory.truncate(stack[-1].length)
     log.debug("backtrack from region %d", frame.region)
+
+
+def _regrasp(search: Search, stack: list[_Frame], frame: _Frame) -> bool:
+    """Every successor of ``frame`` failed from the grasp its motion arrived with: solve
+    that motion's contacts again with the grasp of its last step forbidden (and the ones
+    given up before), at most ``arrival_regrasps`` times per arrival. If it has other
+    contacts, the frame is pushed back with them and its successors are tried afresh.
+    Why: the contact level returns the first feasible schedule, and a later motion can
+    fail only for the grasp it starts from, a finger caught under an object it has to
+    set down (docs/design.md, "Arrival regrasps"). Only a frame with at most
+    ``REGRASP_HEIGHT`` levels searched below it: a deeper one would search its whole
+    subtree again (the corridor: 119 calls to a timeout instead of 56 to a plan)."""
+    if frame.via is None or frame.height > REGRASP_HEIGHT or \
+            len(frame.given_up_grasps) >= search.options.arrival_regrasps:
+        return False
+    search.trajectory.truncate(frame.length)
+    given_up = (*frame.given_up_grasps, search.trajectory.grasp(frame.length - 1))
+    if not regrasp_arrival(search, stack[-1].length, frame.length, given_up):
+        log.debug("region %d: no other grasp to arrive with", frame.region)
+        return False
+    search.arrivals_regrasped += 1
+    below = tuple(f.region for f in stack) + (frame.region,)
+    search.dead = {d for d in search.dead if d[0][:len(below)] != below}
+    stack.append(_Frame(frame.region, frame.length, via=frame.via, given_up_grasps=given_up))
+    log.debug("region %d: arrived again with grasp %s instead of %s", frame.region,
+              search.trajectory.grasp(frame.length - 1), given_up)
+    return True
 
 
 def _resample(search: Search, stack: list[_Frame], frame: _Frame) -> bool:

@@ -59,6 +59,12 @@ class Trajectory:
             s=last.s,
         )
 
+    def grasp(self, step: int) -> tuple[int | None, ...]:
+        """The facet each finger holds at ``step`` (None: off), as solved."""
+        contacts = self.contacts[step]
+        assert contacts is not None
+        return tuple(f.facet for f in contacts.fingers)
+
     def store(self, problem: CtoProblem, sol: ContactSolution, offset: int) -> None:
         """Record a solution whose problem's step 0 is trajectory step ``offset``."""
         for i, t in enumerate(problem.steps):

@@ -7,6 +7,7 @@ stored in the search's trajectory; a rejection is counted by its reason."""
 from __future__ import annotations
 
 import logging
+from dataclasses import replace
 
 from vimiqp.contact import CtoResult, build_problem, solve_cto
 from vimiqp.search.exactness import exact_enough, torque_scale
@@ -52,14 +53,29 @@ def _solve_chunk(search: Search, first: int, fixed_end: int, stop: int, cost: bo
     return _solve_range(search, wide, stop, cost)
 
 
-def _solve_range(search: Search, first: int, stop: int, cost: bool) -> bool:
-    """Solve steps first..stop-1 with the earlier steps fixed; store the solution."""
+def regrasp_arrival(search: Search, start: int, end: int,
+                    forbidden: tuple[tuple[int | None, ...], ...]) -> bool:
+    """Solve again the contacts of the accepted motion of steps start..end-1 (the
+    trajectory's last steps), so that its last step holds none of the ``forbidden``
+    grasps: its last chunk with ``wide_window`` steps before it freed, as a wide retry
+    frees them. The new contacts are stored if there are some; else nothing changes."""
+    o = search.options
+    first = max(0, max(start, end - o.chunk_steps) - o.wide_window)
+    return _solve_range(search, first, end, False, forbidden)
+
+
+def _solve_range(search: Search, first: int, stop: int, cost: bool,
+                 forbidden: tuple[tuple[int | None, ...], ...] = ()) -> bool:
+    """Solve steps first..stop-1 with the earlier steps fixed; store the solution.
+    ``forbidden``: grasps the last step may not hold (``CtoProblem.forbidden_grasps``)."""
     o = search.options
     offset = max(0, first - 2)
     poses = search.trajectory.array()[offset:stop]
     boundary = search.trajectory.boundary(first)
     problem = build_problem(search.scenario, poses, o, first_step=first - offset,
                             boundary=boundary, with_cost=cost)
+    if forbidden:
+        problem = replace(problem, forbidden_grasps=forbidden)
     result = solve_cto(problem, search.remaining(), o.solver)
     search.cto_calls += 1
     log.debug("contact optimisation of steps %d..%d: %s in %.2f s", first, stop - 1,
@@ -71,7 +87,7 @@ def _solve_range(search: Search, first: int, stop: int, cost: bool) -> bool:
     if result.status == "feasible" and not exact_enough(search.scenario, o, result):
         if cost:  # the cost polish failed: settle for an exact feasible solution
             log.debug("final cost solve not exact; solving for feasibility instead")
-            return _solve_range(search, first, stop, cost=False)
+            return _solve_range(search, first, stop, False, forbidden)
         search.failures["contact optimisation inexact"] += 1
         search.last_status = "inexact"
         return False
