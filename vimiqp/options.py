@@ -68,7 +68,7 @@ class PlannerOptions:
     # only a random one's (search/forward.py, docs/design.md "Edges resampled")
     resample_deterministic: bool = False
     # times a backtracked region's arriving motion is solved again with its last grasp
-    # forbidden, before the region is given up (0: never; search/forward.py, _regrasp).
+    # forbidden, before the region is given up (0: never; search/reentry.py, regrasp).
     # Off: 1 solved 29 of the 40 suite tasks against 27, but cost the corridor 5 calls and
     # the peg's seed 1 at 60 s (docs/performance.md, "Arrival regrasps")
     arrival_regrasps: int = 0

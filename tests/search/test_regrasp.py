@@ -1,4 +1,4 @@
-"""Arrival regrasps (vimiqp.search.forward._regrasp): when every successor of a region
+"""Arrival regrasps (vimiqp.search.reentry.regrasp): when every successor of a region
 failed, the motion that reached it is solved again with the grasp of its last step
 forbidden, and the region is tried afresh from the new contacts; once per arrival
 (``planner.arrival_regrasps``), and only for a region with at most ``REGRASP_HEIGHT``
@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 import vimiqp.search.forward as forward
+import vimiqp.search.reentry as reentry
 from tests.scenes import square_scenario
 from vimiqp.geometry.collision import free_space
 from vimiqp.roadmap import Roadmap, build_roadmap, value_iteration
@@ -54,13 +55,13 @@ def _stub_contact_level(monkeypatch, search: forward.Search, resolves: bool = Tr
         return resolves
 
     monkeypatch.setattr(forward, "check_contacts", lambda *args: True)
-    monkeypatch.setattr(forward, "regrasp_arrival", regrasp)
+    monkeypatch.setattr(reentry, "regrasp_arrival", regrasp)
     monkeypatch.setattr(search.trajectory, "grasp", lambda step: GRASP)
     return calls
 
 
-def _arrive(search: forward.Search, roadmap: Roadmap) -> list[forward._Frame]:
-    stack = [forward._Frame(roadmap.start_region, 1)]
+def _arrive(search: forward.Search, roadmap: Roadmap) -> list[forward.Frame]:
+    stack = [forward.Frame(roadmap.start_region, 1)]
     first = forward._expand(search, stack)
     assert first is not None and first.via is not None
     return [*stack, first]
@@ -103,10 +104,10 @@ def test_a_region_with_a_deep_subtree_is_not_regrasped(monkeypatch, roadmap) -> 
     search = _search(roadmap, regrasps=1)
     calls = _stub_contact_level(monkeypatch, search)
     stack = _arrive(search, roadmap)
-    stack[-1].height = forward.REGRASP_HEIGHT + 1
+    stack[-1].height = reentry.REGRASP_HEIGHT + 1
     forward._backtrack(search, stack)
     assert not calls and len(stack) == 1
-    assert stack[0].height == forward.REGRASP_HEIGHT + 2  # the parent saw its depth
+    assert stack[0].height == reentry.REGRASP_HEIGHT + 2  # the parent saw its depth
 
 
 def test_without_regrasps_nothing_is_solved_again(monkeypatch, roadmap) -> None:

@@ -1,4 +1,4 @@
-"""Backtracking into an edge's samples (vimiqp.search.forward._resample): when every
+"""Backtracking into an edge's samples (vimiqp.search.reentry.resample): when every
 successor of a region failed, the edge that reached it goes on with its next motion, if
 the motion it accepted was a random sample (``planner.edge_resamples`` times at most).
 The contact level is replaced by a stub that accepts only random samples, so the first
@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import vimiqp.search.forward as forward
+import vimiqp.search.reentry as reentry
 from tests.scenes import square_scenario
 from vimiqp.geometry.collision import free_space
 from vimiqp.motion.proposals import EdgeTries
@@ -39,10 +40,10 @@ def _search(roadmap: Roadmap, resamples: int) -> forward.Search:
 
 def _accept_random_samples(monkeypatch, search: forward.Search) -> None:
     """The stub contact level: the try the search is on passes if it is a random sample."""
-    runs: list[forward._EdgeRun] = []
+    runs: list[forward.EdgeRun] = []
     made = forward._edge_run
 
-    def recorded(*args, **kwargs) -> forward._EdgeRun:
+    def recorded(*args, **kwargs) -> forward.EdgeRun:
         runs.append(made(*args, **kwargs))
         return runs[-1]
 
@@ -62,7 +63,7 @@ def test_a_region_backtracked_out_of_is_reached_again_by_the_next_random_sample(
     its next try, which ends at another pose; popped again, the edge is dead on the path."""
     search = _search(roadmap, resamples=1)
     _accept_random_samples(monkeypatch, search)
-    stack = [forward._Frame(roadmap.start_region, 1)]
+    stack = [forward.Frame(roadmap.start_region, 1)]
     first = forward._expand(search, stack)
     assert first is not None and first.via is not None
     j, run = first.via
@@ -83,7 +84,7 @@ def test_a_region_backtracked_out_of_is_reached_again_by_the_next_random_sample(
     x, y, _ = search.trajectory.poses[-1]
     # another motion, ending at least RESAMPLE_SPACING of the radius from the first one
     # (less what settling onto a surface may move either end)
-    spacing = forward.RESAMPLE_SPACING * search.scenario.object.radius
+    spacing = reentry.RESAMPLE_SPACING * search.scenario.object.radius
     assert math.hypot(x - end[0], y - end[1]) >= spacing - 2 * search.options.contact_snap
     assert run.given_up == [tuple(end)]
     stack.append(again)
@@ -97,7 +98,7 @@ def test_a_region_backtracked_out_of_is_reached_again_by_the_next_random_sample(
 def test_with_no_resamples_the_region_is_dead_on_the_path(monkeypatch, roadmap) -> None:
     search = _search(roadmap, resamples=0)
     _accept_random_samples(monkeypatch, search)
-    stack = [forward._Frame(roadmap.start_region, 1)]
+    stack = [forward.Frame(roadmap.start_region, 1)]
     first = forward._expand(search, stack)
     assert first is not None
     stack.append(first)
@@ -111,7 +112,7 @@ def test_a_deterministic_motion_is_not_resampled(monkeypatch, roadmap) -> None:
     reached is dead on the path, whatever ``edge_resamples`` allows."""
     search = _search(roadmap, resamples=5)
     monkeypatch.setattr(forward, "check_contacts", lambda *args: True)  # the first try passes
-    stack = [forward._Frame(roadmap.start_region, 1)]
+    stack = [forward.Frame(roadmap.start_region, 1)]
     first = forward._expand(search, stack)
     assert first is not None and first.via is not None
     run = first.via[1]
@@ -127,7 +128,7 @@ def test_the_subtree_of_a_resampled_region_is_forgotten(monkeypatch, roadmap) ->
     again from another pose. Edges dead elsewhere stay dead."""
     search = _search(roadmap, resamples=1)
     _accept_random_samples(monkeypatch, search)
-    stack = [forward._Frame(roadmap.start_region, 1)]
+    stack = [forward.Frame(roadmap.start_region, 1)]
     first = forward._expand(search, stack)
     assert first is not None
     below = (roadmap.start_region, first.region)
@@ -172,7 +173,7 @@ def test_with_resample_deterministic_the_edge_goes_on_with_its_next_kind(
     search = _search(roadmap, resamples=1)
     search.options = search.options.with_overrides(resample_deterministic=True)
     monkeypatch.setattr(forward, "check_contacts", lambda *args: True)  # every try passes
-    stack = [forward._Frame(roadmap.start_region, 1)]
+    stack = [forward.Frame(roadmap.start_region, 1)]
     first = forward._expand(search, stack)
     assert first is not None and first.via is not None
     j, run = first.via

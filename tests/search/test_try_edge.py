@@ -97,7 +97,7 @@ def test_a_pivot_that_ends_in_a_sibling_region_moves_the_search_there(monkeypatc
         return bool(to_world(shape, tuple(search_.trajectory.poses[-1]))[:, 1].min() < 1e-6)
 
     monkeypatch.setattr(forward, "check_contacts", on_the_floor)
-    stack = [forward._Frame(0, 1)]
+    stack = [forward.Frame(0, 1)]
     frame = forward._expand(search, stack)
     assert frame is not None and frame.region == 2 and stack[0].tried == {1, 2}
     assert len(seen) == 3  # the straight pair rejected, then the pivot

@@ -34,7 +34,7 @@ class Edge:
     # Whether ``there`` is the region the final motion to the goal pose starts from
     enters_goal_region: bool = False
     # Where a random try's target must not fall (body-origin positions, m): discs about
-    # the ends the search gave up after backtracking (vimiqp.search.forward._resample)
+    # the ends the search gave up after backtracking (vimiqp.search.reentry.resample)
     avoid: BaseGeometry | None = None
 
     @cached_property

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -38,57 +37,14 @@ from vimiqp.roadmap import (
 from vimiqp.scenario import Scenario
 from vimiqp.search.plan_cost import optimise_plan_cost
 from vimiqp.search.proofs import disprove
+from vimiqp.search.reentry import EdgeRun, Frame, regrasp, resample
 from vimiqp.search.screening import SCREENED_OUT, screened
 from vimiqp.search.state import OutOfTime, Progress, Search
 from vimiqp.search.trajectory import plan_from_trajectory
 from vimiqp.search.verdicts import exhausted_message, leg_verdict, rejections
-from vimiqp.search.windows import check_contacts, regrasp_arrival
+from vimiqp.search.windows import check_contacts
 
 log = logging.getLogger(__name__)
-
-# A resampled edge's later random targets keep this far (a fraction of the object's
-# radius) from every end already given up on it: a sliver of a region gives ends 1-3 mm
-# apart (the corridor), and from about the same pose the rest fails again
-# (docs/design.md, "Edges resampled").
-RESAMPLE_SPACING = 0.1
-# A backtracked region is arrived at again with another grasp only if at most this many
-# levels of regions were searched below it (``_regrasp``): 1 lets a region whose successor
-# was a dead end arrive again (pivot-corner-03: solved, exhausted without), and keeps the
-# corridor from searching its deep subtrees twice (docs/performance.md, session 23).
-REGRASP_HEIGHT = 1
-
-
-@dataclass
-class _EdgeRun:
-    """One edge's tries from one pose (region i's last pose, into region j or the goal):
-    where its next try starts, how often the contact level rejected it, and the ends of
-    its accepted motions given up. The frame an accepted motion leaves keeps it, so that
-    if the region it reached is backtracked out of, the edge goes on with its next
-    motions (``planner.edge_resamples``)."""
-
-    tries: EdgeTries  # its edge is ``tries.edge``
-    next_attempt: int = 0
-    rejected: int = 0  # motions the contact level turned down on this edge
-    resamples: int = 0  # times it went on after the region it reached was backtracked
-    given_up: list[tuple[float, float, float]] = field(default_factory=list)  # their ends
-
-
-@dataclass
-class _Frame:
-    """One node of the forward pass: its region, the trajectory length on arrival, the
-    successors tried from it, the edges it may go on with (by successor), and the edge
-    that reached it (the parent's successor and its run; None for the start)."""
-
-    region: int
-    length: int
-    tried: set[int] = field(default_factory=set)
-    resume: dict[int, _EdgeRun] = field(default_factory=dict)
-    via: tuple[int, _EdgeRun] | None = None
-    # the grasps of the arrival's last step given up on (``_regrasp``), and the height of
-    # the subtree searched below it (0: no motion out of it was accepted)
-    given_up_grasps: tuple[tuple[int | None, ...], ...] = ()
-    height: int = 0
-
 
 def plan(scenario: Scenario, options: PlannerOptions | None = None,
          rng: np.random.Generator | None = None, progress: Progress | None = None,
@@ -184,7 +140,7 @@ def _whole_plan_cost(search: Search) -> tuple[str, str]:
 def _run(search: Search) -> tuple[str, str, tuple[int, ...]]:
     """The forward pass; returns (status, message, region path)."""
     roadmap, _ = search.graph()
-    stack = [_Frame(roadmap.start_region, 1)]
+    stack = [Frame(roadmap.start_region, 1)]
     try:
         while stack:
             frame = stack[-1]
@@ -209,7 +165,7 @@ def _explored(search: Search) -> str:
             f"(rejected by {rejections(search.failures)})")
 
 
-def _expand(search: Search, stack: list[_Frame]) -> _Frame | None:
+def _expand(search: Search, stack: list[Frame]) -> Frame | None:
     """Try the successors of the top region by increasing value; the first that gets a
     feasible motion becomes the next frame."""
     frame = stack[-1]
@@ -224,7 +180,7 @@ def _expand(search: Search, stack: list[_Frame]) -> _Frame | None:
         frame.tried.add(j)
         if (path, j) in search.dead:
             continue
-        run = frame.resume.pop(j, None)  # an edge reopened by _resample goes on
+        run = frame.resume.pop(j, None)  # an edge reopened by reentry.resample goes on
         if run is None:  # a new edge; a reopened one keeps its edge's siblings
             search.edges_tried += 1
             # where a pivot may end instead (Edge.siblings): j's slice, not dead on this path
@@ -235,100 +191,35 @@ def _expand(search: Search, stack: list[_Frame]) -> _Frame | None:
         arrived = _try_edge(search, frame.region, j, goal=False, run=run)
         if arrived is not None:
             frame.tried.add(arrived)
-            return _Frame(arrived, len(search.trajectory), via=(j, run))
+            return Frame(arrived, len(search.trajectory), via=(j, run))
         search.dead.add((path, j))  # V(E_ij) = inf (Sec. IV-A.3), for this path
         log.debug("edge %d -> %d failed", frame.region, j)
     return None
 
 
-def _backtrack(search: Search, stack: list[_Frame]) -> None:
+def _backtrack(search: Search, stack: list[Frame]) -> None:
     """Pop the region and its motion; the parent goes on with the edge that reached it
-    (its next motions: ``_resample``), or else with its other successors. First, the
-    same motion may arrive again with another grasp (``_regrasp``)."""
+    (its next motions: ``reentry.resample``), or else with its other successors. First, the
+    same motion may arrive again with another grasp (``reentry.regrasp``)."""
     frame = stack.pop()
     if stack:
         stack[-1].height = max(stack[-1].height, frame.height + 1)
-    if stack and _regrasp(search, stack, frame):
+    if stack and regrasp(search, stack, frame):
         return
     if stack:
-        if not _resample(search, stack, frame):
+        if not resample(search, stack, frame):
             search.dead.add((tuple(f.region for f in stack), frame.region))
         search.trajectory.truncate(stack[-1].length)
     log.debug("backtrack from region %d", frame.region)
 
 
-def _regrasp(search: Search, stack: list[_Frame], frame: _Frame) -> bool:
-    """Every successor of ``frame`` failed from the grasp its motion arrived with: solve
-    that motion's contacts again with the grasp of its last step forbidden (and the ones
-    given up before), at most ``arrival_regrasps`` times per arrival. If it has other
-    contacts, the frame is pushed back with them and its successors are tried afresh.
-    Why: the contact level returns the first feasible schedule, and a later motion can
-    fail only for the grasp it starts from, a finger caught under an object it has to
-    set down (docs/design.md, "Arrival regrasps"). Only a frame with at most
-    ``REGRASP_HEIGHT`` levels searched below it: a deeper one would search its whole
-    subtree again (the corridor: 119 calls to a timeout instead of 56 to a plan)."""
-    if frame.via is None or frame.height > REGRASP_HEIGHT or \
-            len(frame.given_up_grasps) >= search.options.arrival_regrasps:
-        return False
-    search.trajectory.truncate(frame.length)
-    given_up = (*frame.given_up_grasps, search.trajectory.grasp(frame.length - 1))
-    if not regrasp_arrival(search, stack[-1].length, frame.length, given_up):
-        log.debug("region %d: no other grasp to arrive with", frame.region)
-        return False
-    search.arrivals_regrasped += 1
-    below = tuple(f.region for f in stack) + (frame.region,)
-    search.dead = {d for d in search.dead if d[0][:len(below)] != below}
-    stack.append(_Frame(frame.region, frame.length, via=frame.via, given_up_grasps=given_up))
-    log.debug("region %d: arrived again with grasp %s instead of %s", frame.region,
-              search.trajectory.grasp(frame.length - 1), given_up)
-    return True
-
-
-def _resample(search: Search, stack: list[_Frame], frame: _Frame) -> bool:
-    """Reopen the edge that reached ``frame`` (popped, every successor failed) for its
-    next motions, at most ``edge_resamples`` times per edge and within ``max_samples``.
-    Why: the motion it accepted fixed the pose and contacts that everything after it
-    started from, and another sample of the same edge may end where the rest can go on
-    (peg seed 1, docs/design.md "Edges resampled"). The popped region's subtree is
-    forgotten: its dead edges were dead from the pose that is given up."""
-    if frame.via is None:
-        return False
-    j, run = frame.via
-    o = search.options
-    accepted = run.next_attempt - 1
-    # a deterministic proposal's next try is the same motion after a rest, to the same
-    # pose: a random sample's next try ends elsewhere, a deterministic one's edge goes on
-    # with its next kind of motion (``resample_deterministic``)
-    deterministic = run.tries.kind(accepted) != "random"
-    if (deterministic and not o.resample_deterministic) or run.resamples >= o.edge_resamples:
-        return False
-    x, y, theta = (float(v) for v in search.trajectory.poses[frame.length - 1])
-    spacing = RESAMPLE_SPACING * search.scenario.object.radius
-    ends = [*run.given_up, (x, y, theta)]  # where the accepted motion ended, and earlier
-    after = run.tries.next_kind(accepted, ends, spacing) if deterministic else run.next_attempt
-    if after >= o.max_samples:  # next_kind never goes back: after >= run.next_attempt
-        return False
-    run.resamples += 1
-    run.next_attempt = after
-    run.given_up = ends
-    run.tries.avoid(ends, spacing)
-    search.edges_resampled += 1
-    parent = stack[-1]
-    parent.tried -= {j, frame.region}
-    parent.resume[j] = run
-    below = tuple(f.region for f in stack) + (frame.region,)
-    search.dead = {d for d in search.dead if d[0][:len(below)] != below}
-    log.debug("edge %d -> %d resampled from try %d", parent.region, j, run.next_attempt)
-    return True
-
-
-def _reach_goal(search: Search, frame: _Frame) -> bool:
+def _reach_goal(search: Search, frame: Frame) -> bool:
     """The final motion to the exact goal pose, with the quadratic cost."""
     return _try_edge(search, frame.region, frame.region, goal=True) is not None
 
 
 def _edge_run(search: Search, i: int, j: int, goal: bool,
-              siblings: tuple[Region, ...] = ()) -> _EdgeRun:
+              siblings: tuple[Region, ...] = ()) -> EdgeRun:
     """The tries of the edge i -> j (or to the goal) from the current pose."""
     roadmap = search.graph()[0]
     edge = Edge(search.scenario, paced_for_fingers(search.scenario, search.options), search.free,
@@ -338,11 +229,11 @@ def _edge_run(search: Search, i: int, j: int, goal: bool,
     t0 = time.perf_counter()
     tries = EdgeTries(edge, (x, y, theta), search.rng)  # makes the deterministic motions
     search.motion_time += time.perf_counter() - t0
-    return _EdgeRun(tries)
+    return EdgeRun(tries)
 
 
 def _try_edge(search: Search, i: int, j: int, goal: bool,
-              run: _EdgeRun | None = None) -> int | None:
+              run: EdgeRun | None = None) -> int | None:
     """Sample motions from the current pose into region j (or to the goal) until one
     passes the contact optimisation; append it to the trajectory and return the region
     it ends in (j, or one of its edge's siblings where a pivot ends); None if none
