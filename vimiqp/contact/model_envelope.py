@@ -24,7 +24,7 @@ def add_envelope(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
         return
     K = len(edges) - 1  # noqa: N806
     lo, hi = edges[0], edges[-1]
-    g_max = float(np.max(P.facet_length)) * P.max_normal_force
+    g_max = _moment_bound(P)
     m.K = pyo.Set(initialize=range(K))
     m.y = pyo.Var(m.C, m.S, m.K, domain=pyo.Binary)
     m.sk = pyo.Var(m.C, m.S, m.K, bounds=(0.0, hi))
@@ -35,11 +35,20 @@ def add_envelope(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
         for t in m.S:
             m.env.add(sum(m.y[c, t, k] for k in m.K) == m.contact[c, t])
             m.env.add(sum(m.sk[c, t, k] for k in m.K) == m.s[c, t] - lo * (1 - m.contact[c, t]))
-            g = sum(float(P.facet_length[f]) * m.fn[c, f, t] for f in m.F)
-            m.env.add(sum(m.gk[c, t, k] for k in m.K) == g)
+            m.env.add(sum(m.gk[c, t, k] for k in m.K) == _moment(m, P, c, t))
             for k in m.K:
                 _mccormick_piece(m, c, t, k, edges[k], edges[k + 1], g_max)
     _tie_pieces(m, P, edges)
+
+
+def _moment(m: pyo.ConcreteModel, P: CtoProblem, c: int, t: int):  # noqa: N803
+    """g = sum_f |b_f - a_f| fn_f (N m per unit of s): the factor of s in the torque."""
+    return sum(float(P.facet_length[f]) * m.fn[c, f, t] for f in m.F)
+
+
+def _moment_bound(P: CtoProblem) -> float:  # noqa: N803
+    """The largest g: the longest facet times the normal force bound (N m)."""
+    return float(np.max(P.facet_length)) * P.max_normal_force
 
 
 def _mccormick_piece(m, c, t, k, lo: float, hi: float, g_max: float) -> None:
@@ -65,8 +74,8 @@ def add_log_envelope(m: pyo.ConcreteModel, P: CtoProblem,  # noqa: N803
     pieces = len(edges) - 1
     lo, hi = edges[0], edges[-1]
     a = (hi - lo) / pieces
-    bits = max(1, math.ceil(math.log2(pieces)))
-    g_max = float(np.max(P.facet_length)) * P.max_normal_force
+    bits = math.ceil(math.log2(pieces))
+    g_max = _moment_bound(P)
     m.K = pyo.Set(initialize=range(1))
     m.J = pyo.Set(initialize=range(bits))
     m.lam = pyo.Var(m.C, m.S, m.J, domain=pyo.Binary)
@@ -78,7 +87,7 @@ def add_log_envelope(m: pyo.ConcreteModel, P: CtoProblem,  # noqa: N803
     for c in m.C:
         for t in m.S:
             lam, lam_g, on = m.lam, m.lam_g, m.contact[c, t]
-            g = sum(float(P.facet_length[f]) * m.fn[c, f, t] for f in m.F)
+            g = _moment(m, P, c, t)
             code = sum(2**j * lam[c, t, j] for j in m.J)
             m.env.add(code <= (pieces - 1) * on)  # a piece only in contact, and a real one
             m.env.add(m.ds[c, t] <= a * on)  # off contact s = lo, as add_envelope has it

@@ -100,7 +100,7 @@ class CtoProblem:
     # where the envelope's torques were not exact and the polish found none
     envelope_breaks: tuple[float, ...] = ()
     # grasps (each finger's facet, None: off) that the last optimised step may not hold: the
-    # arrivals a backtracked search gave up on (search/forward.py, "Arrival regrasps")
+    # arrivals a backtracked search gave up on (search/reentry.py, "Arrival regrasps")
     forbidden_grasps: tuple[tuple[int | None, ...], ...] = ()
 
     @property

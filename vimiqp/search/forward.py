@@ -204,9 +204,8 @@ def _backtrack(search: Search, stack: list[Frame]) -> None:
     frame = stack.pop()
     if stack:
         stack[-1].height = max(stack[-1].height, frame.height + 1)
-    if stack and regrasp(search, stack, frame):
-        return
-    if stack:
+        if regrasp(search, stack, frame):
+            return
         if not resample(search, stack, frame):
             search.dead.add((tuple(f.region for f in stack), frame.region))
         search.trajectory.truncate(stack[-1].length)

@@ -77,8 +77,7 @@ def regrasp(search: Search, stack: list[Frame], frame: Frame) -> bool:
         log.debug("region %d: no other grasp to arrive with", frame.region)
         return False
     search.arrivals_regrasped += 1
-    below = tuple(f.region for f in stack) + (frame.region,)
-    search.dead = {d for d in search.dead if d[0][:len(below)] != below}
+    _forget_subtree(search, stack, frame)
     stack.append(Frame(frame.region, frame.length, via=frame.via, given_up_grasps=given_up))
     log.debug("region %d: arrived again with grasp %s instead of %s", frame.region,
               search.trajectory.grasp(frame.length - 1), given_up)
@@ -117,7 +116,13 @@ def resample(search: Search, stack: list[Frame], frame: Frame) -> bool:
     parent = stack[-1]
     parent.tried -= {j, frame.region}
     parent.resume[j] = run
-    below = tuple(f.region for f in stack) + (frame.region,)
-    search.dead = {d for d in search.dead if d[0][:len(below)] != below}
+    _forget_subtree(search, stack, frame)
     log.debug("edge %d -> %d resampled from try %d", parent.region, j, run.next_attempt)
     return True
+
+
+def _forget_subtree(search: Search, stack: list[Frame], frame: Frame) -> None:
+    """Drop the dead edges found below ``frame`` (popped from ``stack``): they were dead
+    from an arrival (pose, contacts) that is given up."""
+    below = tuple(f.region for f in stack) + (frame.region,)
+    search.dead = {d for d in search.dead if d[0][:len(below)] != below}

@@ -52,7 +52,7 @@ class Search:
     nodes_explored: int = 0
     edges_tried: int = 0
     samples_tried: int = 0
-    edges_given_up: int = 0  # after ``edge_rejections`` rejected motions (reentry.py)
+    edges_given_up: int = 0  # after ``edge_rejections`` rejected motions (forward.py)
     edges_resampled: int = 0  # reopened after the region they reached was backtracked
     arrivals_regrasped: int = 0  # motions whose contacts were solved again (reentry.py)
     final: CtoResult | None = None
