@@ -11,16 +11,15 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
-import pyomo.environ as pyo
 import pytest
 
+from tests.contact.envelope_range import envelope_w_range
 from tests.scenes import lift as _lift
 from tests.scenes import square_scenario as _scenario
-from vimiqp.contact import build_model, build_problem, solve_cto
+from vimiqp.contact import build_problem, solve_cto
 from vimiqp.contact.decode import step_residuals
 from vimiqp.contact.optimise import REFINED_STEPS, refinement_breaks
 from vimiqp.options import PlannerOptions
-from vimiqp.solver import SolverSession
 
 CUT = 0.483  # a contact point inside a piece of the 12 equal ones (0.4333-0.5083)
 
@@ -41,30 +40,12 @@ def test_edges_are_the_equal_pieces_cut_at_the_breaks() -> None:
 
 
 def _moment_range(breaks: tuple[float, ...]) -> float:
-    """The spread of the envelope's w over its pieces with finger 0 on facet 0 at s = CUT,
-    its normal force at 5 N, and only the envelope's rows active (N m)."""
+    """The spread of the envelope's w over its pieces with finger 0 on facet 0 at s = CUT
+    and its normal force at 5 N (N m); the exact s g lies within it."""
     problem = _problem(breaks)
-    h = build_model(problem)
-    m = h.model
-    t = problem.first_step
-    for con in m.component_objects(pyo.Constraint, active=True):
-        if con.local_name != "env":
-            con.deactivate()
-    m.s[0, t].fix(CUT)
-    for f in m.F:
-        m.T[0, f, t].fix(1 if f == 0 else 0)
-        m.fn[0, f, t].fix(5.0 if f == 0 else 0.0)
-    w = sum(m.wk[0, t, k] for k in m.K)
-    ends = []
-    for sense in (pyo.minimize, pyo.maximize):
-        m.objective.deactivate()
-        m.spread = pyo.Objective(expr=w, sense=sense)
-        outcome = SolverSession(m).solve(time_limit=30.0, rel_gap=1e-9)
-        assert outcome.status == "optimal"
-        ends.append(pyo.value(w))
-        m.del_component(m.spread)
-    assert ends[0] <= CUT * 5.0 * float(problem.facet_length[0]) + 1e-9 <= ends[1] + 2e-9
-    return ends[1] - ends[0]
+    low, high = envelope_w_range(problem, CUT, 5.0)
+    assert low <= CUT * 5.0 * float(problem.facet_length[0]) + 1e-9 <= high + 2e-9
+    return high - low
 
 
 @pytest.mark.slow

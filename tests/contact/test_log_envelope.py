@@ -15,13 +15,13 @@ import numpy as np
 import pyomo.environ as pyo
 import pytest
 
+from tests.contact.envelope_range import envelope_w_range
 from tests.scenes import lift as _lift
 from tests.scenes import square_scenario as _scenario
 from vimiqp.contact import build_model, build_problem, solve_cto
 from vimiqp.contact.decode import step_residuals
 from vimiqp.contact.problem import CtoProblem
 from vimiqp.options import PlannerOptions
-from vimiqp.solver import SolverSession
 
 INSIDE = 0.483  # a contact point inside the piece 0.4333-0.5083 of the 12 equal ones
 FORCE = 5.0  # N, finger 0's normal force on facet 0
@@ -33,28 +33,7 @@ def _problem(encoding: str, breaks: tuple[float, ...] = ()) -> CtoProblem:
 
 
 def _w_range(encoding: str, s: float) -> tuple[float, float]:
-    """The least and greatest w (N m) the envelope allows with finger 0 on facet 0 at
-    ``s`` and FORCE, only the envelope's rows active; the binaries are free to choose
-    the piece, so this is the relaxation once they are integral."""
-    problem = _problem(encoding)
-    m = build_model(problem).model
-    t = problem.first_step
-    for con in m.component_objects(pyo.Constraint, active=True):
-        if con.local_name != "env":
-            con.deactivate()
-    m.s[0, t].fix(s)
-    for f in m.F:
-        m.T[0, f, t].fix(1 if f == 0 else 0)
-        m.fn[0, f, t].fix(FORCE if f == 0 else 0.0)
-    w = sum(m.wk[0, t, k] for k in m.K)
-    ends = []
-    for sense in (pyo.minimize, pyo.maximize):
-        m.objective.deactivate()
-        m.spread = pyo.Objective(expr=w, sense=sense)
-        assert SolverSession(m).solve(time_limit=30.0, rel_gap=1e-9).status == "optimal"
-        ends.append(float(pyo.value(w)))
-        m.del_component(m.spread)
-    return ends[0], ends[1]
+    return envelope_w_range(_problem(encoding), s, FORCE)
 
 
 @pytest.mark.slow

@@ -11,17 +11,14 @@ exhausts its motions without regrasps and solves with them.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 import vimiqp.search.forward as forward
 import vimiqp.search.reentry as reentry
-from tests.scenes import square_scenario
-from vimiqp.geometry.collision import free_space
-from vimiqp.roadmap import Roadmap, build_roadmap, value_iteration
+from tests.search.conftest import square_search
+from vimiqp.roadmap import Roadmap
 from vimiqp.scenario.reader import load_scenario
 from vimiqp.verify import verify_plan
 
@@ -29,20 +26,8 @@ GRASP = ((0, 0.5), None)  # the stubs' grasp at every step: finger 0 mid facet 0
 PIVOT_TASK = Path(__file__).parents[2] / "scenarios/generated/pivot-corner-03-rectangle.yaml"
 
 
-@pytest.fixture(scope="module")
-def roadmap() -> Roadmap:
-    scenario = square_scenario()
-    return build_roadmap(scenario, scenario.planner)
-
-
 def _search(roadmap: Roadmap, regrasps: int) -> forward.Search:
-    scenario = square_scenario()
-    options = scenario.planner.with_overrides(arrival_regrasps=regrasps, edge_resamples=0)
-    search = forward.Search(scenario, options, roadmap, value_iteration(roadmap),
-                            np.random.default_rng(0), math.inf, None,
-                            free=free_space(scenario.environment))
-    search.trajectory.extend(np.array([(0.0, 0.1, 0.0)]))
-    return search
+    return square_search(roadmap, arrival_regrasps=regrasps, edge_resamples=0)
 
 
 def _stub_contact_level(monkeypatch, search: forward.Search, resolves: bool = True

@@ -14,28 +14,17 @@ import pytest
 import vimiqp.search.forward as forward
 import vimiqp.search.reentry as reentry
 from tests.scenes import square_scenario
+from tests.search.conftest import square_search
 from vimiqp.geometry.collision import free_space
 from vimiqp.motion.proposals import EdgeTries
 from vimiqp.motion.sampling import sample_target
-from vimiqp.roadmap import Roadmap, build_roadmap, value_iteration
-
-
-@pytest.fixture(scope="module")
-def roadmap() -> Roadmap:
-    scenario = square_scenario()
-    return build_roadmap(scenario, scenario.planner)
+from vimiqp.roadmap import Roadmap
 
 
 def _search(roadmap: Roadmap, resamples: int) -> forward.Search:
-    scenario = square_scenario()
     # no arrival regrasps (tests/search/test_regrasp.py): the stub stores no contacts
-    options = scenario.planner.with_overrides(edge_resamples=resamples, edge_rejections=0,
-                                              arrival_regrasps=0)
-    search = forward.Search(scenario, options, roadmap, value_iteration(roadmap),
-                            np.random.default_rng(0), math.inf, None,
-                            free=free_space(scenario.environment))
-    search.trajectory.extend(np.array([(0.0, 0.1, 0.0)]))
-    return search
+    return square_search(roadmap, edge_resamples=resamples, edge_rejections=0,
+                         arrival_regrasps=0)
 
 
 def _accept_random_samples(monkeypatch, search: forward.Search) -> None:

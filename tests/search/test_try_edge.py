@@ -14,30 +14,18 @@ from shapely.geometry import Point, box
 
 import vimiqp.search.forward as forward
 from tests.scenes import square_scenario
-from vimiqp.geometry.collision import free_space
+from tests.search.conftest import SQUARE_REST, square_search
 from vimiqp.geometry.polygons import to_world
 from vimiqp.motion.proposals import EdgeTries
-from vimiqp.roadmap import Region, Roadmap, RoadmapValues, Slice, build_roadmap, value_iteration
-
-
-@pytest.fixture(scope="module")
-def roadmap() -> Roadmap:
-    """The square's roadmap (dwell_steps and max_samples do not change it)."""
-    scenario = square_scenario()
-    return build_roadmap(scenario, scenario.planner)
+from vimiqp.roadmap import Region, Roadmap, RoadmapValues, Slice
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("dwell", [3, 1])
 def test_odd_tries_rest_first_and_rejected_tries_leave_no_trace(monkeypatch, roadmap, dwell
                                                                 ) -> None:
-    scenario = square_scenario()
-    options = scenario.planner.with_overrides(max_samples=6, dwell_steps=dwell)
-    search = forward.Search(scenario, options, roadmap, value_iteration(roadmap),
-                             np.random.default_rng(0), math.inf, None,
-                             free=free_space(scenario.environment))
-    start = (0.0, 0.1, 0.0)
-    search.trajectory.extend(np.array([start]))
+    search = square_search(roadmap, max_samples=6, dwell_steps=dwell)
+    scenario, options, start = search.scenario, search.options, SQUARE_REST
     i = roadmap.start_region
     j = next(n for n in roadmap.neighbours[i]
              if roadmap.regions[n].slice_index != roadmap.regions[i].slice_index)
@@ -85,10 +73,7 @@ def test_a_pivot_that_ends_in_a_sibling_region_moves_the_search_there(monkeypatc
     roadmap = Roadmap(slices, regions, ((0, 1), (0, 2), (1, 2)), ((1, 2), (0, 2), (0, 1)),
                       start_region=0, goal_region=1, rotation_scale=0.1)
     values = RoadmapValues(np.array([1.0, 0.0, 0.5]), 2, True, "")
-    options = scenario.planner.with_overrides(pivot_first=True, land_samples=False)
-    search = forward.Search(scenario, options, roadmap, values, np.random.default_rng(0),
-                             math.inf, None, free=free_space(scenario.environment))
-    search.trajectory.extend(np.array([(0.0, 0.1, 0.0)]))
+    search = square_search(roadmap, values, pivot_first=True, land_samples=False)
     shape = np.asarray(scenario.object.vertices, dtype=float)
     seen: list[int] = []
 
@@ -113,12 +98,7 @@ def test_an_edge_is_given_up_after_edge_rejections_rejected_motions(monkeypatch,
     """With ``edge_rejections`` 2 the edge ends at its second motion the contact level
     rejects (collisions do not count), the trajectory as before it and the edge counted as
     given up; with 0 (no limit) every one of the ``max_samples`` tries is made."""
-    scenario = square_scenario()
-    options = scenario.planner.with_overrides(max_samples=8, edge_rejections=limit)
-    search = forward.Search(scenario, options, roadmap, value_iteration(roadmap),
-                             np.random.default_rng(0), math.inf, None,
-                             free=free_space(scenario.environment))
-    search.trajectory.extend(np.array([(0.0, 0.1, 0.0)]))
+    search = square_search(roadmap, max_samples=8, edge_rejections=limit)
     i = roadmap.start_region
     j = next(n for n in roadmap.neighbours[i]
              if roadmap.regions[n].slice_index != roadmap.regions[i].slice_index)

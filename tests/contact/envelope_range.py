@@ -1,0 +1,35 @@
+"""The torque envelope's range at one contact point, for the envelope tests
+(test_envelope_refinement.py, test_log_envelope.py)."""
+
+from __future__ import annotations
+
+import pyomo.environ as pyo
+
+from vimiqp.contact import build_model
+from vimiqp.contact.problem import CtoProblem
+from vimiqp.solver import SolverSession
+
+
+def envelope_w_range(problem: CtoProblem, s: float, force: float) -> tuple[float, float]:
+    """The least and greatest w (N m) that ``problem``'s envelope (CT2) allows with finger
+    0 on facet 0 at ``s`` pushing ``force`` (N) at the first optimised step, only the
+    envelope's rows active. Its binaries are free to choose the piece, so this is the
+    relaxation once they are integral; exact, w = s g with g = |b - a| force."""
+    m = build_model(problem).model
+    t = problem.first_step
+    for con in m.component_objects(pyo.Constraint, active=True):
+        if con.local_name != "env":
+            con.deactivate()
+    m.s[0, t].fix(s)
+    for f in m.F:
+        m.T[0, f, t].fix(1 if f == 0 else 0)
+        m.fn[0, f, t].fix(force if f == 0 else 0.0)
+    w = sum(m.wk[0, t, k] for k in m.K)
+    ends = []
+    for sense in (pyo.minimize, pyo.maximize):
+        m.objective.deactivate()
+        m.spread = pyo.Objective(expr=w, sense=sense)
+        assert SolverSession(m).solve(time_limit=30.0, rel_gap=1e-9).status == "optimal"
+        ends.append(float(pyo.value(w)))
+        m.del_component(m.spread)
+    return ends[0], ends[1]
