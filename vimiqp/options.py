@@ -22,7 +22,6 @@ MAX_SEED = 2**32 - 1
 MAX_PLAN_COST_ROUNDS = 1000
 MAX_DT = 10.0  # seconds
 MAX_TIME_LIMIT = 1e6  # seconds (11.6 days)
-MAX_REGRASP_SPACING = 1.0  # metres: beyond any object's facet
 MAX_CONTACT_DISTANCE = 1e-4  # m: a force acts only where bodies are this close
 MAX_TORQUE_RESIDUAL = 1e-6  # of m g R: the torque balance every accepted window keeps
 ENVELOPE_ENCODINGS = ("pieces", "log")  # how the McCormick envelope's piece is chosen
@@ -43,7 +42,7 @@ POSITIVE = ("dt", "time_limit", "mip_gap", "max_step_translation", "max_step_rot
             "contact_tolerance", "slip_speed", "torque_tolerance", "time_scale")
 NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", "p_edge",
                 "facet_margin", "finger_reach", "weight_force", "weight_acceleration",
-                "weight_margin", "regrasp_spacing")
+                "weight_margin")
 FLAGS = ("pivot_samples", "pivot_first", "goal_first", "land_samples", "ground_samples",
          "every_proposal", "exact_polish", "incremental", "finger_sweeps", "screen_knots",
          "qp_by_cutting_planes", "plan_cost", "whole_motion_retry", "resample_deterministic")
@@ -73,10 +72,6 @@ class PlannerOptions:
     # Off: 1 solved 29 of the 40 suite tasks against 27, but cost the corridor 5 calls and
     # the peg's seed 1 at 60 s (docs/performance.md, "Arrival regrasps")
     arrival_regrasps: int = 0
-    # metres: a regrasp's new grasp may keep a given-up grasp's facets if some finger holds
-    # at least this far from where it held (0: another facet is needed; contact/
-    # model_regrasp.py): where on a facet a finger holds can decide a landing (the unpeg)
-    regrasp_spacing: float = 0.0
     mccormick_segments: int = 12
     # how the envelope's piece is chosen (contact/model.py, add_envelope): "pieces", one
     # binary per piece (locally ideal), or "log", ceil(log2 pieces) binaries encoding it
@@ -175,8 +170,6 @@ class PlannerOptions:
                f"at most {MAX_CONTACT_DISTANCE:g} m", self.contact_tolerance)
         _check(self.torque_tolerance <= MAX_TORQUE_RESIDUAL, "torque_tolerance",
                f"at most {MAX_TORQUE_RESIDUAL:g} (of m g R)", self.torque_tolerance)
-        _check(self.regrasp_spacing <= MAX_REGRASP_SPACING, "regrasp_spacing",
-               f"at most {MAX_REGRASP_SPACING:g} m", self.regrasp_spacing)
         _check(self.contact_snap <= 0.05, "contact_snap", "at most 0.05 m", self.contact_snap)
         _check(self.facet_margin < 0.5, "facet_margin", "less than 0.5 (of a facet)",
                self.facet_margin)

@@ -33,7 +33,6 @@ def test_every_field_has_a_stated_range() -> None:
     ("exact_polish", 1), ("incremental", "yes"),
     ("solver", ""), ("successor_order", "best"), ("slice_range", (1.0, 0.0)),
     ("envelope_encoding", "bits"), ("arrival_regrasps", -1),
-    ("regrasp_spacing", -0.01), ("regrasp_spacing", 2.0),
 ])
 def test_a_bad_value_is_an_options_error_naming_the_field(name: str, value: object) -> None:
     with pytest.raises(OptionsError, match=rf"planner\.{name}: expected .* \(got ") as info:

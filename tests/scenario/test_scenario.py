@@ -143,9 +143,6 @@ def test_planner_block_maps_to_options_in_radians():
     assert options.envelope_encoding == "pieces"  # one binary per piece unless the file asks
     log = parse_scenario(text + "  envelope_encoding: log\n", "p.yaml").planner
     assert log.envelope_encoding == "log"
-    assert options.regrasp_spacing == 0.0  # a regrasp needs other facets unless the file asks
-    spaced = parse_scenario(text + "  regrasp_spacing: 0.02\n", "p.yaml").planner
-    assert spaced.regrasp_spacing == 0.02
     assert (options.plan_cost, options.plan_cost_rounds) == (True, 0)  # issue #16
     whole = parse_scenario(text + "  plan_cost: false\n  plan_cost_rounds: 3\n", "p.yaml")
     assert (whole.planner.plan_cost, whole.planner.plan_cost_rounds) == (False, 3)
@@ -252,8 +249,6 @@ BAD_EDITS = [
      "planner.mccormick_segments", "at least 1"),
     ("envelope encoding", "goal:", "planner: {envelope_encoding: binary}\ngoal:",
      "planner.envelope_encoding", "expected one of pieces, log (got 'binary')"),
-    ("regrasp spacing", "goal:", "planner: {regrasp_spacing: 2}\ngoal:",
-     "planner.regrasp_spacing", "expected a number in [0, 1] (got 2)"),
     ("time_limit", "goal:", "planner: {time_limit: -5}\ngoal:", "planner.time_limit", "positive"),
     ("negative seed", "goal:", "planner: {seed: -1}\ngoal:", "planner.seed", "at least 0"),
     ("screen not a flag", "goal:", "planner: {screen_knots: 1}\ngoal:", "planner.screen_knots",

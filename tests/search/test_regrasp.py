@@ -22,7 +22,7 @@ from vimiqp.roadmap import Roadmap
 from vimiqp.scenario.reader import load_scenario
 from vimiqp.verify import verify_plan
 
-GRASP = ((0, 0.5), None)  # the stubs' grasp at every step: finger 0 mid facet 0, 1 off
+GRASP = (0, None)  # the stubs' grasp at every step: finger 0 on facet 0, finger 1 off
 PIVOT_TASK = Path(__file__).parents[2] / "scenarios/generated/pivot-corner-03-rectangle.yaml"
 
 

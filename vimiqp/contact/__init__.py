@@ -10,8 +10,8 @@ from vimiqp.contact.decode import ContactSolution, decode, residuals
 from vimiqp.contact.handles import ModelHandles
 from vimiqp.contact.model import build_model
 from vimiqp.contact.optimise import CtoResult, solve_cto
-from vimiqp.contact.problem import CtoProblem, FingerBoundary, Grasp, build_problem
+from vimiqp.contact.problem import CtoProblem, FingerBoundary, build_problem
 
 __all__ = ["BlockBound", "ContactSolution", "CtoProblem", "CtoResult", "FingerBoundary",
-           "Grasp", "ModelHandles", "block_lower_bound", "build_model", "build_problem", "decode",
+           "ModelHandles", "block_lower_bound", "build_model", "build_problem", "decode",
            "residuals", "solve_cto"]

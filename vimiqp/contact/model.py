@@ -13,6 +13,8 @@ replaces (CT2).
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pyomo.environ as pyo
 
@@ -20,7 +22,6 @@ from vimiqp.contact.handles import ModelHandles
 from vimiqp.contact.model_envelope import add_envelope
 from vimiqp.contact.model_free_space import add_free_space
 from vimiqp.contact.model_limits import add_finger_limits
-from vimiqp.contact.model_regrasp import add_forbidden_grasps
 from vimiqp.contact.problem import CtoProblem
 
 
@@ -209,6 +210,27 @@ def add_symmetry_breaking(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa:
         return sum(f * m.T[c, f, t0] for f in m.F) + nf * (1 - m.contact[c, t0])
 
     m.symmetry = pyo.Constraint(range(P.fingers - 1), rule=lambda m, c: rank(c) <= rank(c + 1))
+
+
+def add_forbidden_grasps(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
+    """No-good cuts on the last step's grasp (a search device, not the paper's model):
+    sum_c [finger c holds its facet of G] <= C - 1 for each forbidden grasp G (a facet
+    per finger, None: off), and for its permutations where the fingers are
+    interchangeable. Every other schedule stays feasible."""
+    if not P.forbidden_grasps:
+        return
+    t = len(P.poses) - 1
+    grasps = set(P.forbidden_grasps)
+    if not P.limits.distinguishes_fingers:
+        grasps |= {tuple(g) for grasp in P.forbidden_grasps
+                   for g in itertools.permutations(grasp)}
+
+    def holds(c: int, facet: int | None):
+        return 1 - m.contact[c, t] if facet is None else m.T[c, facet, t]
+
+    m.forbidden_grasps = pyo.ConstraintList()
+    for grasp in sorted(grasps, key=str):
+        m.forbidden_grasps.add(sum(holds(c, f) for c, f in enumerate(grasp)) <= P.fingers - 1)
 
 
 def add_cost(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803

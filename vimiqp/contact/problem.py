@@ -31,11 +31,6 @@ from vimiqp.scenario import Scenario
 
 EDGE_SEPARATION = 1e-6  # of s: a break nearer an edge than this adds no piece
 
-# One finger's hold in a grasp: its facet and its contact point s on it (0..1 from the
-# facet's start); None: the finger is off the object.
-Hold = tuple[int, float] | None
-Grasp = tuple[Hold, ...]  # one hold per finger
-
 
 @dataclass(frozen=True)
 class FingerBoundary:
@@ -104,10 +99,9 @@ class CtoProblem:
     # its mccormick_segments equal ones, for every finger and step: added by solve_cto
     # where the envelope's torques were not exact and the polish found none
     envelope_breaks: tuple[float, ...] = ()
-    # grasps that the last optimised step may not hold (each finger's facet and contact
-    # point, None: off): the arrivals a backtracked search gave up on (search/reentry.py,
-    # "Arrival regrasps"); within ``regrasp_spacing`` of its points (0: the facets alone)
-    forbidden_grasps: tuple[Grasp, ...] = ()
+    # grasps (each finger's facet, None: off) that the last optimised step may not hold: the
+    # arrivals a backtracked search gave up on (search/reentry.py, "Arrival regrasps")
+    forbidden_grasps: tuple[tuple[int | None, ...], ...] = ()
 
     @property
     def steps(self) -> range:

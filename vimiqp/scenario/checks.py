@@ -22,7 +22,6 @@ from vimiqp.options import (
     MAX_DT,
     MAX_MCCORMICK_SEGMENTS,
     MAX_PLAN_COST_ROUNDS,
-    MAX_REGRASP_SPACING,
     MAX_SAMPLES,
     MAX_SEED,
     MAX_SLICES,
@@ -70,8 +69,7 @@ PLANNER_KEYS = ("slices", "slice_range", "dt", "max_samples", "mccormick_segment
                 "time_limit", "screen_knots", "plan_cost", "plan_cost_rounds",
                 "plan_cost_bound_steps", "land_samples", "ground_samples", "pivot_first",
                 "goal_first", "whole_motion_retry", "edge_rejections",
-                "edge_resamples", "resample_deterministic", "arrival_regrasps",
-                "regrasp_spacing")
+                "edge_resamples", "resample_deterministic", "arrival_regrasps")
 
 
 def parse_scenario(text: str, source: str) -> Scenario:
@@ -206,8 +204,6 @@ def _planner(block: Block, defaults: PlannerOptions) -> PlannerOptions:
                                           defaults.resample_deterministic),
         arrival_regrasps=block.integer("arrival_regrasps", defaults.arrival_regrasps, lo=0,
                                        hi=MAX_SAMPLES),
-        regrasp_spacing=block.number("regrasp_spacing", defaults.regrasp_spacing, lo=0.0,
-                                     hi=MAX_REGRASP_SPACING),
     )
     try:
         return defaults.with_overrides(**values)

@@ -8,7 +8,6 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass, field
 
-from vimiqp.contact import Grasp
 from vimiqp.motion.proposals import EdgeTries
 from vimiqp.search.state import Search
 from vimiqp.search.windows import regrasp_arrival
@@ -55,7 +54,7 @@ class Frame:
     via: tuple[int, EdgeRun] | None = None
     # the grasps of the arrival's last step given up on (``regrasp``), and the height of
     # the subtree searched below it (0: no motion out of it was accepted)
-    given_up_grasps: tuple[Grasp, ...] = ()
+    given_up_grasps: tuple[tuple[int | None, ...], ...] = ()
     height: int = 0
 
 

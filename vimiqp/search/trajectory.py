@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from vimiqp.contact import ContactSolution, CtoProblem, FingerBoundary, Grasp
+from vimiqp.contact import ContactSolution, CtoProblem, FingerBoundary
 from vimiqp.geometry.polygons import to_world
 from vimiqp.planfile import ContactForce, FingerState, Plan, PlanObject, PlanStats, Step
 from vimiqp.scenario import Scenario
@@ -59,12 +59,11 @@ class Trajectory:
             s=last.s,
         )
 
-    def grasp(self, step: int) -> Grasp:
-        """The facet and contact point s each finger holds at ``step`` (None: off)."""
+    def grasp(self, step: int) -> tuple[int | None, ...]:
+        """The facet each finger holds at ``step`` (None: off), as solved."""
         contacts = self.contacts[step]
         assert contacts is not None
-        return tuple(None if f.facet is None else (f.facet, float(s))
-                     for f, s in zip(contacts.fingers, contacts.s, strict=True))
+        return tuple(f.facet for f in contacts.fingers)
 
     def store(self, problem: CtoProblem, sol: ContactSolution, offset: int) -> None:
         """Record a solution whose problem's step 0 is trajectory step ``offset``."""

@@ -9,7 +9,7 @@ from __future__ import annotations
 import logging
 from dataclasses import replace
 
-from vimiqp.contact import CtoResult, Grasp, build_problem, solve_cto
+from vimiqp.contact import CtoResult, build_problem, solve_cto
 from vimiqp.search.exactness import exact_enough, torque_scale
 from vimiqp.search.state import OutOfTime, Search
 
@@ -54,7 +54,7 @@ def _solve_chunk(search: Search, first: int, fixed_end: int, stop: int, cost: bo
 
 
 def regrasp_arrival(search: Search, start: int, end: int,
-                    forbidden: tuple[Grasp, ...]) -> bool:
+                    forbidden: tuple[tuple[int | None, ...], ...]) -> bool:
     """Solve again the contacts of the accepted motion of steps start..end-1 (the
     trajectory's last steps), so that its last step holds none of the ``forbidden``
     grasps: its last chunk with ``wide_window`` steps before it freed, as a wide retry
@@ -65,7 +65,7 @@ def regrasp_arrival(search: Search, start: int, end: int,
 
 
 def _solve_range(search: Search, first: int, stop: int, cost: bool,
-                 forbidden: tuple[Grasp, ...] = ()) -> bool:
+                 forbidden: tuple[tuple[int | None, ...], ...] = ()) -> bool:
     """Solve steps first..stop-1 with the earlier steps fixed; store the solution.
     ``forbidden``: grasps the last step may not hold (``CtoProblem.forbidden_grasps``)."""
     o = search.options
