@@ -69,9 +69,9 @@ class PlannerOptions:
     resample_deterministic: bool = False
     # times a backtracked region's arriving motion is solved again with its last grasp
     # forbidden, before the region is given up (0: never; search/reentry.py, regrasp).
-    # Off: 1 solved 29 of the 40 suite tasks against 27, but cost the corridor 5 calls and
-    # the peg's seed 1 at 60 s (docs/performance.md, "Arrival regrasps")
-    arrival_regrasps: int = 0
+    # 1 solved 29 of the 40 suite tasks against 27, and as many paper runs (seeds 0-9,
+    # 60 s, one batch; docs/performance.md, "Arrival regrasps on by default")
+    arrival_regrasps: int = 1
     mccormick_segments: int = 12
     # how the envelope's piece is chosen (contact/model.py, add_envelope): "pieces", one
     # binary per piece (locally ideal), or "log", ceil(log2 pieces) binaries encoding it
