@@ -73,7 +73,7 @@ class PlannerOptions:
     # 60 s, one batch; docs/performance.md, "Arrival regrasps on by default")
     arrival_regrasps: int = 1
     mccormick_segments: int = 12
-    # how the envelope's piece is chosen (contact/model.py, add_envelope): "pieces", one
+    # how the envelope's piece is chosen (contact/model_envelope.py): "pieces", one
     # binary per piece (locally ideal), or "log", ceil(log2 pieces) binaries encoding it
     # (equal pieces only; the same relaxation once the binaries are integral)
     envelope_encoding: str = "pieces"
@@ -178,7 +178,7 @@ class PlannerOptions:
         _check(self.successor_order in ("value", "random"), "successor_order",
                "'value' or 'random'", self.successor_order)
         _check(self.envelope_encoding in ENVELOPE_ENCODINGS, "envelope_encoding",
-               "'pieces' or 'log'", self.envelope_encoding)
+               " or ".join(f"'{e}'" for e in ENVELOPE_ENCODINGS), self.envelope_encoding)
         _check(self.p_inside + self.p_edge <= 1, "p_inside/p_edge",
                "probabilities summing to at most 1", (self.p_inside, self.p_edge))
 

@@ -1,13 +1,24 @@
-"""The torque envelope's range at one contact point, for the envelope tests
-(test_envelope_refinement.py, test_log_envelope.py)."""
+"""The envelope tests' scene and probe (test_envelope_refinement.py,
+test_log_envelope.py): the 0.2 m square of tests/scenes.py lifted in the air by two
+fingers, and the torque envelope's range at one contact point."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pyomo.environ as pyo
 
-from vimiqp.contact import build_model
+from tests.scenes import lift, square_scenario
+from vimiqp.contact import build_model, build_problem
 from vimiqp.contact.problem import CtoProblem
+from vimiqp.options import PlannerOptions
 from vimiqp.solver import SolverSession
+
+
+def lifted_square(options: PlannerOptions, breaks: tuple[float, ...] = ()) -> CtoProblem:
+    """The square lifted 6 steps with ``options``, its envelope cut at ``breaks``."""
+    problem = build_problem(square_scenario(), lift(6), options)
+    return replace(problem, envelope_breaks=breaks)
 
 
 def envelope_w_range(problem: CtoProblem, s: float, force: float) -> tuple[float, float]:

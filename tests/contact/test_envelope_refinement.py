@@ -13,20 +13,18 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from tests.contact.envelope_range import envelope_w_range
-from tests.scenes import lift as _lift
-from tests.scenes import square_scenario as _scenario
-from vimiqp.contact import build_problem, solve_cto
+from tests.contact.envelope_range import envelope_w_range, lifted_square
+from vimiqp.contact import solve_cto
 from vimiqp.contact.decode import step_residuals
 from vimiqp.contact.optimise import REFINED_STEPS, refinement_breaks
+from vimiqp.contact.problem import CtoProblem
 from vimiqp.options import PlannerOptions
 
 CUT = 0.483  # a contact point inside a piece of the 12 equal ones (0.4333-0.5083)
 
 
-def _problem(breaks: tuple[float, ...] = ()):  # type: ignore[no-untyped-def]
-    problem = build_problem(_scenario(), _lift(6), PlannerOptions())
-    return replace(problem, envelope_breaks=breaks)
+def _problem(breaks: tuple[float, ...] = ()) -> CtoProblem:
+    return lifted_square(PlannerOptions(), breaks)
 
 
 def test_edges_are_the_equal_pieces_cut_at_the_breaks() -> None:

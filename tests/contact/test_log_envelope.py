@@ -9,16 +9,12 @@ tests/scenes.py, lifted in the air by two fingers.
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 import pyomo.environ as pyo
 import pytest
 
-from tests.contact.envelope_range import envelope_w_range
-from tests.scenes import lift as _lift
-from tests.scenes import square_scenario as _scenario
-from vimiqp.contact import build_model, build_problem, solve_cto
+from tests.contact.envelope_range import envelope_w_range, lifted_square
+from vimiqp.contact import build_model, solve_cto
 from vimiqp.contact.decode import step_residuals
 from vimiqp.contact.problem import CtoProblem
 from vimiqp.options import PlannerOptions
@@ -28,8 +24,7 @@ FORCE = 5.0  # N, finger 0's normal force on facet 0
 
 
 def _problem(encoding: str, breaks: tuple[float, ...] = ()) -> CtoProblem:
-    problem = build_problem(_scenario(), _lift(6), PlannerOptions(envelope_encoding=encoding))
-    return replace(problem, envelope_breaks=breaks)
+    return lifted_square(PlannerOptions(envelope_encoding=encoding), breaks)
 
 
 def _w_range(encoding: str, s: float) -> tuple[float, float]:
