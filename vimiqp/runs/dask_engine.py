@@ -147,12 +147,16 @@ def dask_setup(worker: Any) -> None:
     """Preload of the LocalCluster's workers: Ctrl-C in the terminal is the batch's to
     handle (it closes the cluster), not each worker's; and, as in the pool's workers
     (``vimiqp.runs.batch``), the lock pyomo makes at import is an unnamed one, which a
-    worker killed inside a solver cannot leak."""
+    worker killed inside a solver cannot leak. The worker's own dask logs are silenced:
+    a task's failure reaches the batch as its row, and a Ctrl-C that closes the cluster
+    would otherwise print each worker's failed heartbeat with a traceback (seen under
+    load, tests/runs/test_sweep_engines.py)."""
     multiprocessing.set_start_method("fork", force=True)
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGINT, signal.SIG_IGN)
     for noisy in ("pyomo", "matplotlib", "PIL"):
         logging.getLogger(noisy).setLevel(logging.ERROR)
+    logging.getLogger("distributed").setLevel(logging.CRITICAL)
 
 
 def _distributed() -> Any:
