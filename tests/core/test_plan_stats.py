@@ -32,7 +32,7 @@ FULL = PlanStats(
     search=SearchStats(
         nodes_explored=4, cto_calls=24, cto_time_s=8.71, cto_build_time_s=1.2,
         cto_solve_time_s=7.51, motion_time_s=0.06, edges_tried=3, samples_tried=15,
-        edges_given_up=1, edges_resampled=2,
+        edges_given_up=1, edges_resampled=2, arrivals_regrasped=1,
         rejections={"collision": 6, "contact optimisation infeasible": 10}, incremental=True,
         final_cto=FinalCto(objective=295.1, lower_bound=207.6, gap=0.296,
                            torque_residual=6.7e-16, polished=True, steps=41, whole_plan=True,
@@ -46,7 +46,8 @@ PLANNER_ORDER = [
     "roadmap_nodes", "roadmap_edges", "value_iterations", "seed", "roadmap_time_s",
     "planning_time_s", "nodes_explored", "cto_calls", "cto_time_s", "cto_build_time_s",
     "cto_solve_time_s", "motion_time_s", "edges_tried", "samples_tried", "edges_given_up",
-    "edges_resampled", "rejections", "incremental", "final_cto", "windows_kept", "windows_polished",
+    "edges_resampled", "arrivals_regrasped", "rejections", "incremental", "final_cto",
+    "windows_kept", "windows_polished",
     "worst_torque_residual", "verification"]
 
 

@@ -11,13 +11,20 @@ exhausts its motions without regrasps and solves with them.
 
 from __future__ import annotations
 
+from collections import Counter
+from dataclasses import dataclass
 from pathlib import Path
+from types import SimpleNamespace
 
+import numpy as np
 import pytest
 
 import vimiqp.search.forward as forward
 import vimiqp.search.reentry as reentry
+import vimiqp.search.windows as windows
 from tests.search.conftest import square_search
+from vimiqp.contact import CtoResult
+from vimiqp.options import PlannerOptions
 from vimiqp.roadmap import Roadmap
 from vimiqp.scenario.reader import load_scenario
 from vimiqp.verify import verify_plan
@@ -113,5 +120,34 @@ def test_a_pivot_that_exhausts_its_motions_solves_with_another_arrival_grasp() -
     without = forward.plan(scenario, scenario.planner.with_overrides(arrival_regrasps=0,
                                                                       **limit))
     assert without.status == "exhausted"
+    assert without.stats.search is not None and without.stats.search.arrivals_regrasped == 0
     plan = forward.plan(scenario, scenario.planner.with_overrides(arrival_regrasps=1, **limit))
     assert plan.status == "solved" and verify_plan(plan).passed
+    assert plan.stats.search is not None and plan.stats.search.arrivals_regrasped >= 1
+
+
+@dataclass(frozen=True)
+class _Problem:  # what the stubbed builder returns; the regrasp replaces its grasps
+    forbidden_grasps: tuple = ()
+
+
+@pytest.mark.parametrize(("forbidden", "reason"), [
+    ((GRASP,), "arrival regrasp infeasible"), ((), "contact optimisation infeasible")])
+def test_a_refused_regrasp_is_counted_apart_from_rejected_motions(
+        monkeypatch, forbidden: tuple, reason: str) -> None:
+    """A regrasp that finds no other grasp rejects no sampled motion (the motion keeps
+    its grasp), so the plan's rejections name it apart (docs/plan-format.md)."""
+    seen: list[tuple] = []
+
+    def solve(problem: _Problem, *args: object) -> CtoResult:
+        seen.append(problem.forbidden_grasps)
+        return CtoResult("infeasible", None)
+
+    monkeypatch.setattr(windows, "build_problem", lambda *a, **k: _Problem())
+    monkeypatch.setattr(windows, "solve_cto", solve)
+    trajectory = SimpleNamespace(array=lambda: np.zeros((12, 3)), boundary=lambda first: None)
+    search = SimpleNamespace(options=PlannerOptions(), trajectory=trajectory, scenario=None,
+                             remaining=lambda: 60.0, failures=Counter(), cto_calls=0,
+                             cto_build=0.0, cto_solve=0.0, last_status="")
+    assert not windows._solve_range(search, 4, 12, False, forbidden)  # type: ignore[arg-type]
+    assert seen == [forbidden] and search.failures == Counter({reason: 1})

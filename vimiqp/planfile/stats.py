@@ -97,7 +97,9 @@ class SearchStats:
     time, s), sampling time (s), edges and motions tried, rejections by reason, whether
     contacts were solved incrementally, edges given up after ``edge_rejections`` rejected
     motions, edges reopened for their next motions after the region they reached was
-    backtracked out of (``edge_resamples``), the final cost solve (None: none ran), and the
+    backtracked out of (``edge_resamples``), arrivals whose contacts were solved again with
+    another grasp (``arrival_regrasps``; a refused one is an ``arrival regrasp ...``
+    entry of ``rejections``), the final cost solve (None: none ran), and the
     contact windows kept: how many, how many of them polished to exact torques, and the
     worst exact torque residual among them (of m g R, R the largest com-to-vertex
     distance; None: none kept). Every step of the plan comes from a kept window, so that
@@ -113,6 +115,7 @@ class SearchStats:
     samples_tried: int = 0
     edges_given_up: int = 0
     edges_resampled: int = 0
+    arrivals_regrasped: int = 0
     rejections: Mapping[str, int] = field(default_factory=dict)
     incremental: bool = True
     final_cto: FinalCto | None = None
@@ -126,7 +129,8 @@ class SearchStats:
                 "cto_solve_time_s": self.cto_solve_time_s, "motion_time_s": self.motion_time_s,
                 "edges_tried": self.edges_tried, "samples_tried": self.samples_tried,
                 "edges_given_up": self.edges_given_up,
-                "edges_resampled": self.edges_resampled, "rejections": dict(self.rejections),
+                "edges_resampled": self.edges_resampled,
+                "arrivals_regrasped": self.arrivals_regrasped, "rejections": dict(self.rejections),
                 "incremental": self.incremental,
                 "final_cto": None if self.final_cto is None else self.final_cto.to_dict(),
                 "windows_kept": self.windows_kept, "windows_polished": self.windows_polished,
@@ -143,6 +147,7 @@ class SearchStats:
             samples_tried=_int(d["samples_tried"]),
             edges_given_up=_int(d.get("edges_given_up", 0)),  # added in session 16
             edges_resampled=_int(d.get("edges_resampled", 0)),  # added in session 17
+            arrivals_regrasped=_int(d.get("arrivals_regrasped", 0)),  # added in session 25
             rejections=_counts(d["rejections"]),
             incremental=_bool(d["incremental"]),
             final_cto=None if final is None else FinalCto.from_dict(final),

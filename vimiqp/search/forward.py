@@ -297,6 +297,7 @@ def _search_stats(search: Search, elapsed: float,
         cto_solve_time_s=search.cto_solve, motion_time_s=search.motion_time,
         edges_tried=search.edges_tried, samples_tried=search.samples_tried,
         edges_given_up=search.edges_given_up, edges_resampled=search.edges_resampled,
+        arrivals_regrasped=search.arrivals_regrasped,
         rejections=dict(search.failures), incremental=search.options.incremental,
         final_cto=search.whole.final_cto() if search.whole is not None
         else None if search.final is None else _final_cto(search.final),

@@ -67,8 +67,12 @@ def regrasp_arrival(search: Search, start: int, end: int,
 def _solve_range(search: Search, first: int, stop: int, cost: bool,
                  forbidden: tuple[tuple[int | None, ...], ...] = ()) -> bool:
     """Solve steps first..stop-1 with the earlier steps fixed; store the solution.
-    ``forbidden``: grasps the last step may not hold (``CtoProblem.forbidden_grasps``)."""
+    ``forbidden``: grasps the last step may not hold (``CtoProblem.forbidden_grasps``).
+    A failed call is counted by its reason; one with ``forbidden`` (an arrival regrasp,
+    ``regrasp_arrival``) under its own name, since it rejects no sampled motion: the
+    motion is kept with the grasp it had."""
     o = search.options
+    reason = "arrival regrasp " if forbidden else "contact optimisation "
     offset = max(0, first - 2)
     poses = search.trajectory.array()[offset:stop]
     boundary = search.trajectory.boundary(first)
@@ -88,11 +92,11 @@ def _solve_range(search: Search, first: int, stop: int, cost: bool,
         if cost:  # the cost polish failed: settle for an exact feasible solution
             log.debug("final cost solve not exact; solving for feasibility instead")
             return _solve_range(search, first, stop, False, forbidden)
-        search.failures["contact optimisation inexact"] += 1
+        search.failures[reason + "inexact"] += 1
         search.last_status = "inexact"
         return False
     if result.status != "feasible" or result.solution is None:
-        search.failures["contact optimisation " + result.status] += 1
+        search.failures[reason + result.status] += 1
         search.last_status = result.status
         return False
     search.trajectory.store(problem, result.solution, offset)
