@@ -45,7 +45,8 @@ NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", 
                 "weight_margin")
 FLAGS = ("pivot_samples", "pivot_first", "goal_first", "land_samples", "ground_samples",
          "every_proposal", "exact_polish", "incremental", "finger_sweeps", "screen_knots",
-         "qp_by_cutting_planes", "plan_cost", "whole_motion_retry", "resample_deterministic")
+         "qp_by_cutting_planes", "plan_cost", "whole_motion_retry", "resample_deterministic",
+         "exact_boundary_torque")
 MAX_TIME_SCALE = 64.0  # a motion's knots per leg at most this many times the paced number
 
 @dataclass(frozen=True)
@@ -111,6 +112,9 @@ class PlannerOptions:
     weight_margin: float = 0.1  # J: friction-cone robustness margin beta (Fig. 6)
     torque_tolerance: float = 1e-6  # exact torque residual accepted, x m g radius
     coarse_segments: int = 1  # envelope pieces of the first (relaxed) solve
+    # the exact torque w = s0 g of a finger still sticking where the window's boundary
+    # left it (contact/model_envelope.py, add_exact_from_boundary); off only to measure it
+    exact_boundary_torque: bool = True
     polish_rounds: int = 6  # linearised exact-torque LPs (trust radius halved) before giving up
     exact_polish: bool = True  # re-solve with contact points fixed so torques are exact
     finger_sweeps: bool = True  # keep idle fingers' straight moves out of a turning object

@@ -21,7 +21,14 @@ def add_envelope(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
     edges = list(P.envelope_edges)  # Python floats (see add_finger_contact)
     if P.options.envelope_encoding == "log" and len(edges) > 3 and not P.envelope_breaks:
         add_log_envelope(m, P, edges)
-        return
+    else:
+        _add_piece_envelope(m, P, edges)
+    add_exact_from_boundary(m, P)
+
+
+def _add_piece_envelope(m: pyo.ConcreteModel, P: CtoProblem,  # noqa: N803
+                        edges: list[float]) -> None:
+    """``add_envelope``'s locally ideal form: one binary per piece of s."""
     K = len(edges) - 1  # noqa: N806
     lo, hi = edges[0], edges[-1]
     g_max = _moment_bound(P)
@@ -102,6 +109,39 @@ def add_log_envelope(m: pyo.ConcreteModel, P: CtoProblem,  # noqa: N803
             m.env.add(dw <= a * g)
             m.env.add(m.wk[c, t, 0] == lo * g + a * sum(2**j * lam_g[c, t, j] for j in m.J)
                       + dw)
+
+
+def add_exact_from_boundary(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
+    """CT2 made exact where s is known: w = s0 g along a sticking episode that goes on
+    from the window's boundary (Sec. III-B.4: a finger in contact at t and t+1 keeps its
+    point, so it is still at the boundary's s0).
+
+    The envelope is exact only at its pieces' ends. Left to it, such a finger got a free
+    torque of up to a piece's McCormick error at every step of the episode, which the
+    schedule then leaned on and the exact polish could not remove: every failed polish of
+    table-obstacles-03 and insert-slot-01 traced so far had its whole slack on such a
+    chain (docs/design.md, "Exact torque from the boundary"). ``chain[c, t]`` is 1 while
+    finger c has been in contact at every step from the boundary to t (continuous, but
+    integral wherever the contact binaries are); then sum_k wk = s0 g. A valid cut: the
+    exact model has w = s g everywhere, so the one-piece model stays its relaxation."""
+    if P.boundary is None or not P.options.exact_boundary_torque:
+        return
+    held = [c for c in m.C if P.boundary.facet[c] is not None]
+    steps = list(m.S)
+    m.chain = pyo.Var(held, steps, bounds=(0.0, 1.0))
+    m.exact_chain = pyo.ConstraintList()
+    g_max = _moment_bound(P)
+    for c in held:
+        s0 = float(P.boundary.s[c])
+        for i, t in enumerate(steps):
+            z = m.chain[c, t]
+            before = m.chain[c, steps[i - 1]] if i else 1.0
+            m.exact_chain.add(z <= before)
+            m.exact_chain.add(z <= m.contact[c, t])
+            m.exact_chain.add(z >= before + m.contact[c, t] - 1)
+            error = sum(m.wk[c, t, k] for k in m.K) - s0 * _moment(m, P, c, t)
+            m.exact_chain.add(error <= g_max * (1 - z))
+            m.exact_chain.add(-error <= g_max * (1 - z))
 
 
 def _tie_pieces(m: pyo.ConcreteModel, P: CtoProblem, edges: list[float]) -> None:  # noqa: N803

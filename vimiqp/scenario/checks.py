@@ -69,7 +69,8 @@ PLANNER_KEYS = ("slices", "slice_range", "dt", "max_samples", "mccormick_segment
                 "time_limit", "screen_knots", "plan_cost", "plan_cost_rounds",
                 "plan_cost_bound_steps", "land_samples", "ground_samples", "pivot_first",
                 "goal_first", "whole_motion_retry", "edge_rejections",
-                "edge_resamples", "resample_deterministic", "arrival_regrasps")
+                "edge_resamples", "resample_deterministic", "arrival_regrasps",
+                "exact_boundary_torque")
 
 
 def parse_scenario(text: str, source: str) -> Scenario:
@@ -204,6 +205,8 @@ def _planner(block: Block, defaults: PlannerOptions) -> PlannerOptions:
                                           defaults.resample_deterministic),
         arrival_regrasps=block.integer("arrival_regrasps", defaults.arrival_regrasps, lo=0,
                                        hi=MAX_SAMPLES),
+        exact_boundary_torque=block.flag("exact_boundary_torque",
+                                         defaults.exact_boundary_torque),
     )
     try:
         return defaults.with_overrides(**values)
