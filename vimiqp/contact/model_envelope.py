@@ -120,10 +120,11 @@ def add_exact_from_boundary(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noq
     torque of up to a piece's McCormick error at every step of the episode, which the
     schedule then leaned on and the exact polish could not remove: every failed polish of
     table-obstacles-03 and insert-slot-01 traced so far had its whole slack on such a
-    chain (docs/design.md, "Exact torque from the boundary"). ``chain[c, t]`` is 1 while
-    finger c has been in contact at every step from the boundary to t (continuous, but
-    integral wherever the contact binaries are); then sum_k wk = s0 g. A valid cut: the
-    exact model has w = s g everywhere, so the one-piece model stays its relaxation."""
+    chain (docs/design.md, "Exact torque from the boundary"). ``chain[c, t]`` is at
+    least 1 while finger c has been in contact at every step from the boundary to t, and
+    then sum_k wk = s0 g. No row bounds it from above: a chain of 1 only restricts, so
+    after a break the solver is free to leave it at 0. A valid cut: the exact model has
+    w = s g everywhere, so the one-piece model stays its relaxation."""
     if P.boundary is None or not P.options.exact_boundary_torque:
         return
     held = [c for c in m.C if P.boundary.facet[c] is not None]
@@ -136,8 +137,6 @@ def add_exact_from_boundary(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noq
         for i, t in enumerate(steps):
             z = m.chain[c, t]
             before = m.chain[c, steps[i - 1]] if i else 1.0
-            m.exact_chain.add(z <= before)
-            m.exact_chain.add(z <= m.contact[c, t])
             m.exact_chain.add(z >= before + m.contact[c, t] - 1)
             error = sum(m.wk[c, t, k] for k in m.K) - s0 * _moment(m, P, c, t)
             m.exact_chain.add(error <= g_max * (1 - z))
