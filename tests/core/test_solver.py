@@ -17,6 +17,7 @@ from vimiqp.contact import build_model, build_problem
 from vimiqp.contact.handles import ModelHandles
 from vimiqp.options import PlannerOptions
 from vimiqp.solver import PYOMO_HIGHS, SolverSession
+from vimiqp.solver.interrupt import MIP_BACKSTOP
 
 
 def _carry(steps: int) -> np.ndarray:
@@ -68,10 +69,10 @@ def test_a_mip_after_a_long_mip_stops_at_its_own_limit() -> None:
 
 
 @pytest.mark.slow
-def test_a_mip_sees_no_clock_and_still_stops_at_its_deadline() -> None:
-    """HiGHS's MIP took another path under another limit it never reached (a block bound's
-    master hit its node limit with 24 s left, and was optimal with 986 s left), so a MIP
-    run gets no time_limit option and its deadline is an interrupt; an LP's limit stays."""
+def test_a_mip_stops_at_its_deadline_by_its_interrupt_with_its_limit_after_it() -> None:
+    """A MIP's deadline is an interrupt; its own time_limit, a backstop for a node LP that
+    never returns to the callback, falls MIP_BACKSTOP later on HiGHS's added-up clock, so
+    no part of the run reaches it first (vimiqp.solver.interrupt.time_limit_option)."""
     options = PlannerOptions(mccormick_segments=1)
     model = build_model(build_problem(_scenario(), _carry(40), options)).model
     session = SolverSession(model)
@@ -84,7 +85,9 @@ def test_a_mip_sees_no_clock_and_still_stops_at_its_deadline() -> None:
     assert full.status == "optimal"
     assert stopped.status == "time_limit" and 0.25 <= stopped.seconds < 0.25 * full.seconds
     highs = session._compiled.highs  # type: ignore[union-attr]
-    assert highs.getOptionValue("time_limit")[1] == math.inf
+    # set before the run, so at most the run's own seconds less than the clock after it
+    limit = highs.getOptionValue("time_limit")[1] - MIP_BACKSTOP
+    assert highs.getRunTime() - stopped.seconds - 1e-3 <= limit - 0.3 <= highs.getRunTime()
     for v in model.component_data_objects(pyo.Var):
         if v.is_binary():
             v.domain = pyo.Reals

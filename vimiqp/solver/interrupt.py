@@ -1,9 +1,9 @@
 """How the command's deadline reaches a HiGHS run: an LP's or QP's time_limit option, a
-MIP's user interrupt, and the signals held while a MIP runs.
+MIP's user interrupt (and a time_limit option just after the deadline, the backstop), and
+the signals held while a MIP runs.
 
-A MIP gets no time_limit option (``time_limit_option`` says why), so the command's
-deadline reaches it through HiGHS's MIP interrupt callback, which HiGHS calls
-between nodes and root rounds. That callback is Python code run from HiGHS's C++ code.
+The command's deadline reaches a MIP through HiGHS's MIP interrupt callback, which HiGHS
+calls between nodes and root rounds. That callback is Python code run from HiGHS's C++ code.
 A signal handler's exception raised there (Ctrl-C's KeyboardInterrupt, a batch worker's
 SIGTERM) would be lost inside HiGHS: seen as "Solve error", and a plan that ignored
 Ctrl-C. So while the run lasts, SIGINT and SIGTERM are only recorded; the callback then
@@ -13,7 +13,6 @@ when HiGHS ran without callbacks.
 
 from __future__ import annotations
 
-import math
 import signal
 import threading
 import time
@@ -29,19 +28,30 @@ HELD_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 MIP_INTERRUPT = highspy.cb.HighsCallbackType.kCallbackMipInterrupt
 
 
+# seconds after the deadline at which a MIP's own time_limit stops it, if the interrupt
+# callback has not: HiGHS does not call it inside an LP, and a node LP of insert-slot-01's
+# search ran on for about 700 s past a 60-s deadline (docs/design.md, "The solver adapter")
+MIP_BACKSTOP = 1.0
+
+
 def time_limit_option(compiled: CompiledHighs, seconds: float) -> float:
     """The time_limit option for HiGHS's next run of ``compiled``, ``seconds`` from now.
 
-    A MIP gets none: its deadline is a user interrupt (``deadline_interrupt``). HiGHS's
-    MIP took another path under another (unreached) limit: a block bound's master hit its
-    node limit with 24 s left where it was optimal with 986 s left (docs/performance.md,
-    "The block bound and the time limit"), so the seconds left, which depend on the
-    machine's speed, chose the bound. An LP or QP has no such choice; HiGHS 1.16 compares
-    its limit with a run clock that adds up over every run of one Highs object (after a
-    long master the next LP stopped at once), so the clock so far is added."""
-    if compiled.has_integers:
-        return math.inf
-    return seconds + float(compiled.highs.getRunTime())
+    HiGHS 1.16 compares an LP's or QP's limit with a run clock that adds up over every
+    run of one Highs object (after a long master the next LP stopped at once), so the
+    clock so far is added: the limit falls ``seconds`` from now. A MIP is timed by its
+    own run, but HiGHS's source gives each sub-MIP the MIP's limit less its timer's
+    reading; if that is the added-up clock, a sub-MIP given the seconds left alone could
+    find its limit spent at once, the likely cause of session 10's master that took
+    another path under a 60-s limit it never reached (docs/performance.md, "The block
+    bound and the time limit"). With the clock added, no part of a MIP should reach its
+    limit before ``seconds`` plus ``MIP_BACKSTOP`` from now. Its deadline is its user interrupt
+    (``deadline_interrupt``); the limit is the backstop for a node LP that never returns
+    to the callback. A call that ends after the deadline counts as ``time_limit``
+    whatever it found (``contact.optimise._clocked``), so the limit chooses nothing a
+    plan keeps."""
+    limit = seconds + float(compiled.highs.getRunTime())
+    return limit + MIP_BACKSTOP if compiled.has_integers else limit
 
 
 @contextmanager
