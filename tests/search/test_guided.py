@@ -1,6 +1,6 @@
 """The contact level on a given object motion (``plan_contacts``): the paper's strategy
 for the sagittal unpeg (Sec. V, Fig. 8a). The search finds such a plan itself through
-supported pivots (53 steps, 13 contact calls: tests/regression/baseline.json); these tests
+supported pivots (46 steps, 12 contact calls: tests/regression/baseline.json); these tests
 check the strategy apart from the search, and why the bar is laid across the hole."""
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ from vimiqp.geometry.collision import free_space
 from vimiqp.motion.sampling import first_collision, knots, pivot_motion, vertex_supports
 from vimiqp.scenario.reader import load_scenario
 from vimiqp.search.forward import plan_contacts
+from vimiqp.verify import verify_plan
 
 RIM = np.array([-0.1101, 0.0])  # the hole's left rim corner
 
@@ -46,29 +47,22 @@ def _unpeg_legs(stand: tuple[float, float, float] = (-0.19, 0.3, 0.0),
 
 
 @pytest.mark.slow
-def test_paper_unpeg_strategy_lands_only_with_exact_support() -> None:
+def test_paper_unpeg_strategy_lands_and_passes_verify() -> None:
     """The paper's strategy, scripted: lift, stand on the left floor with a corner on the
-    rim, three turns about the rim, slide. It has no contacts since issue #13: the last
-    turn, which lays the bar across the hole, ends with the far end hovering millimetres
-    above the floor, and the 2 mm tolerance used to let the floor carry it there. With a
-    force only where bodies touch, the fingers and the rim alone cannot hold it (mu =
-    0.1). The search finds other motions (every seed of unpeg.yaml solves,
-    docs/performance.md). The lift and the stand solve, with a corner on the rim. Which
-    later turn is proven infeasible depends on the contacts the earlier windows
-    kept: the third (leg 4) until session 15, the second (leg 3) since session 16's
-    pinned kernels (vimiqp.numerics), which are the same on every machine; up to the
-    second turn solved before the compiled HiGHS session of issue #16."""
+    rim, three turns about the rim, slide. The last turn lays the bar across the hole,
+    its far end hovering millimetres above the floor, so the fingers and the rim alone
+    hold it there (mu = 0.1): squeezed end to end (facets 0 and 2, 1.6-2.4 N each), the
+    rim carrying about 1 N. From session 16 to 24 the second turn (leg 3) was proven
+    infeasible from the contacts the earlier windows kept; since session 25's exact
+    torque at the window's boundary (``add_exact_from_boundary``) those windows keep
+    contacts from which it lands, and the plan passes ``verify``. The stand already
+    rests on the rim."""
     scenario = load_scenario(SCENARIOS / "unpeg.yaml")
     options = scenario.planner.with_overrides(time_limit=120.0)
     plan = plan_contacts(scenario, _unpeg_legs(), options, final_cost=False)
-    assert plan.status == "infeasible"
-    assert plan.message.startswith("leg 3 (steps 35..) has no contacts")
-    # The lift and the stand solve, and the stand already rests on the rim. (Legs 0-2 solve
-    # within the whole script, which fails at leg 3; ended after the first turn, that turn's
-    # last knot is kept exact, unsettled, as a run's goal is, and the call is exhausted.)
-    early = plan_contacts(scenario, _unpeg_legs()[:2], options, final_cost=False)
-    assert early.status == "solved"
-    at_rim = [f for s in early.steps for f in s.environment_forces
+    assert plan.status == "solved", plan.message
+    assert verify_plan(plan).passed
+    at_rim = [f for s in plan.steps for f in s.environment_forces
               if np.hypot(*(np.asarray(f.point) - RIM)) < 1e-4]
     assert at_rim
 

@@ -111,12 +111,15 @@ def test_without_regrasps_nothing_is_solved_again(monkeypatch, roadmap) -> None:
 
 @pytest.mark.slow
 def test_a_pivot_that_exhausts_its_motions_solves_with_another_arrival_grasp() -> None:
-    """pivot-corner-03: the goal's region cannot be left for the goal from the grasp its
-    motion arrived with; without regrasps every motion is spent (``exhausted``, a work
-    bound, not the clock). With one, the region before it arrives again with another
-    grasp, and the plan solves and passes ``verify``."""
+    """pivot-corner-03 without the boundary's exact torque: the goal's region cannot be
+    left for the goal from the grasp its motion arrived with; without regrasps every
+    motion is spent (``exhausted``, a work bound, not the clock). With one, the region
+    before it arrives again with another grasp, and the plan solves and passes
+    ``verify``. (With that torque exact, the default since session 25, the first
+    arrival's grasp already goes on to the goal.)"""
     scenario = load_scenario(PIVOT_TASK)
-    limit = {"time_limit": 600.0}  # never reached: both ends are work-bound
+    # never reached: both ends are work-bound
+    limit = {"time_limit": 600.0, "exact_boundary_torque": False}
     without = forward.plan(scenario, scenario.planner.with_overrides(arrival_regrasps=0,
                                                                       **limit))
     assert without.status == "exhausted"
