@@ -5,6 +5,7 @@ fingers, and the torque envelope's range at one contact point."""
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import Any
 
 import pyomo.environ as pyo
 
@@ -35,12 +36,17 @@ def envelope_w_range(problem: CtoProblem, s: float, force: float) -> tuple[float
     for f in m.F:
         m.T[0, f, t].fix(1 if f == 0 else 0)
         m.fn[0, f, t].fix(force if f == 0 else 0.0)
-    w = sum(m.wk[0, t, k] for k in m.K)
+    return extremes(m, sum(m.wk[0, t, k] for k in m.K))
+
+
+def extremes(m: pyo.ConcreteModel, expr: Any) -> tuple[float, float]:
+    """The least and greatest value of ``expr`` over ``m``'s active rows (each proven
+    optimal); the model's own objective is left deactivated."""
     ends = []
     for sense in (pyo.minimize, pyo.maximize):
         m.objective.deactivate()
-        m.spread = pyo.Objective(expr=w, sense=sense)
+        m.spread = pyo.Objective(expr=expr, sense=sense)
         assert SolverSession(m).solve(time_limit=30.0, rel_gap=1e-9).status == "optimal"
-        ends.append(float(pyo.value(w)))
+        ends.append(float(pyo.value(expr)))
         m.del_component(m.spread)
     return ends[0], ends[1]

@@ -9,11 +9,11 @@ import numpy as np
 import pyomo.environ as pyo
 import pytest
 
+from tests.contact.envelope_range import extremes
 from tests.scenes import lift, square_scenario
 from vimiqp.contact import build_model, build_problem
 from vimiqp.contact.problem import CtoProblem, FingerBoundary
 from vimiqp.options import PlannerOptions
-from vimiqp.solver import SolverSession
 
 S0 = 0.37  # finger 0's point on facet 0 at the boundary: inside the one piece, not at an end
 FORCE = 2.0  # N, its normal force at every step examined
@@ -46,18 +46,7 @@ def _w_ranges(problem: CtoProblem, touching: tuple[bool, ...]) -> list[tuple[flo
         for f in m.F:
             m.T[0, f, t].fix(1 if on and f == 0 else 0)
             m.fn[0, f, t].fix(FORCE if on and f == 0 else 0.0)
-    ranges = []
-    for t in steps:
-        w = sum(m.wk[0, t, k] for k in m.K)
-        ends = []
-        for sense in (pyo.minimize, pyo.maximize):
-            m.objective.deactivate()
-            m.spread = pyo.Objective(expr=w, sense=sense)
-            assert SolverSession(m).solve(time_limit=30.0, rel_gap=1e-9).status == "optimal"
-            ends.append(float(pyo.value(w)))
-            m.del_component(m.spread)
-        ranges.append((ends[0], ends[1]))
-    return ranges
+    return [extremes(m, sum(m.wk[0, t, k] for k in m.K)) for t in steps]
 
 
 def _exact(problem: CtoProblem) -> float:
