@@ -19,7 +19,7 @@ import numpy as np
 import pyomo.environ as pyo
 
 from vimiqp.contact.handles import ModelHandles
-from vimiqp.contact.model_envelope import add_envelope
+from vimiqp.contact.model_envelope import add_envelope, add_exact_from_boundary
 from vimiqp.contact.model_free_space import add_free_space
 from vimiqp.contact.model_limits import add_finger_limits
 from vimiqp.contact.problem import CtoProblem
@@ -36,6 +36,7 @@ def build_model(problem: CtoProblem) -> ModelHandles:
     add_finger_limits(m, problem)
     add_environment_forces(m, problem)
     add_envelope(m, problem)
+    add_exact_from_boundary(m, problem)
     add_dynamics(m, problem)
     add_symmetry_breaking(m, problem)
     add_forbidden_grasps(m, problem)

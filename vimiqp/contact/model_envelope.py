@@ -2,6 +2,7 @@
 with s the contact point (0..1 along the facet) and g = sum_f |b_f - a_f| fn_f, relaxed
 piece by piece of s. ``add_envelope`` writes it into the contact model
 (``vimiqp.contact.model.build_model``); ``wk[c, t, k]`` sums to w in the torque balance.
+``add_exact_from_boundary``, built after it, makes w exact where s is known.
 """
 
 from __future__ import annotations
@@ -21,14 +22,7 @@ def add_envelope(m: pyo.ConcreteModel, P: CtoProblem) -> None:  # noqa: N803
     edges = list(P.envelope_edges)  # Python floats (see add_finger_contact)
     if P.options.envelope_encoding == "log" and len(edges) > 3 and not P.envelope_breaks:
         add_log_envelope(m, P, edges)
-    else:
-        _add_piece_envelope(m, P, edges)
-    add_exact_from_boundary(m, P)
-
-
-def _add_piece_envelope(m: pyo.ConcreteModel, P: CtoProblem,  # noqa: N803
-                        edges: list[float]) -> None:
-    """``add_envelope``'s locally ideal form: one binary per piece of s."""
+        return
     K = len(edges) - 1  # noqa: N806
     lo, hi = edges[0], edges[-1]
     g_max = _moment_bound(P)
