@@ -15,7 +15,7 @@ from vimiqp.errors import ScenarioError
 from vimiqp.geometry.collision import free_space, object_polygon, penetration_depth
 from vimiqp.geometry.polygons import signed_area
 from vimiqp.options import PlannerOptions
-from vimiqp.scenario import Fingers, Friction, Scenario
+from vimiqp.scenario import Fingers, Friction, Pose, Scenario
 from vimiqp.scenario.checks import parse_scenario
 from vimiqp.scenario.reader import load_scenario
 
@@ -337,3 +337,9 @@ def test_any_corruption_gives_a_scenario_or_a_scenario_error(position, junk, wid
         parse_scenario(text, "fuzz.yaml")
     except ScenarioError as exc:
         assert str(exc).startswith("fuzz.yaml")
+
+
+def test_a_pose_is_written_in_metres_and_degrees() -> None:
+    """One formatter for every message that names a pose (the roadmap's, the proofs')."""
+    assert Pose(0.5, -0.25, math.pi / 2).text() == "(0.5 m, -0.25 m, 90 deg)"
+    assert Pose(1 / 3, 0.0, -math.radians(60)).text() == "(0.333333 m, 0 m, -60 deg)"

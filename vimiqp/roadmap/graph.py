@@ -151,7 +151,7 @@ def _locate(pose: Pose, slices: Sequence[Slice], regions: Sequence[Region], what
     if several, the one containing it with the largest margin, ties by index."""
     own = [s for s in slices if s.theta == pose.theta]
     if not own:  # slice_angles always adds it; this guards hand-made roadmaps
-        raise GeometryError(f"{what} pose {_fmt(pose)}: no slice at its orientation")
+        raise GeometryError(f"{what} pose {pose.text()}: no slice at its orientation")
     point = Point(pose.x, pose.y)
     best: tuple[float, int] | None = None
     for i in own[0].regions:
@@ -161,11 +161,9 @@ def _locate(pose: Pose, slices: Sequence[Slice], regions: Sequence[Region], what
         if outside <= tolerance and (best is None or margin > best[0]):
             best = (margin, i)
     if best is None:
-        raise GeometryError(f"{what} pose {_fmt(pose)} is in no region of the C-free slice at "
+        raise GeometryError(f"{what} pose {pose.text()} is in no region of the C-free slice at "
                             f"{math.degrees(pose.theta):.6g} deg (it penetrates the "
                             "environment or lies outside it)")
     return best[1]
 
 
-def _fmt(pose: Pose) -> str:
-    return f"({pose.x:.6g} m, {pose.y:.6g} m, {math.degrees(pose.theta):.6g} deg)"

@@ -37,6 +37,10 @@ class Pose:
     def as_tuple(self) -> tuple[float, float, float]:
         return (self.x, self.y, self.theta)
 
+    def text(self) -> str:
+        """The pose for a message: ``(x m, y m, theta deg)``, plain numbers."""
+        return f"({self.x:.6g} m, {self.y:.6g} m, {math.degrees(self.theta):.4g} deg)"
+
 
 @dataclass(frozen=True)
 class ObjectShape:

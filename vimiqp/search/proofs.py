@@ -11,7 +11,6 @@ rejects is truly impossible; a pose it accepts proves nothing.
 from __future__ import annotations
 
 import logging
-import math
 from dataclasses import dataclass
 
 from vimiqp.contact.holding import Holding, holding_at_rest, reaching_fingers, weight
@@ -56,8 +55,7 @@ def _message(scenario: Scenario, which: str, pose: Pose, held: Holding,
     """Names the pose and the reason (units: m, degrees, N); the workspace limit when the
     pose could be held without it."""
     f = scenario.fingers
-    where = (f"{which} pose ({pose.x:g} m, {pose.y:g} m, {math.degrees(pose.theta):.4g} deg) "
-             "cannot be held at rest")
+    where = f"{which} pose {pose.text()} cannot be held at rest"
     if f.limits.workspaces is not None and holding_at_rest(
             scenario, pose.as_tuple(), options, time_limit, with_workspaces=False).held:
         reach = reaching_fingers(scenario, pose.as_tuple())
