@@ -155,6 +155,9 @@ def test_planner_block_maps_to_options_in_radians():
     assert parse_scenario(text + "  ground_samples: true\n", "p.yaml").planner.ground_samples
     assert options.pivot_first  # a resting object's turn pivots first (issue #17)
     assert not parse_scenario(text + "  pivot_first: false\n", "p.yaml").planner.pivot_first
+    assert options.envelope_refinements == 0  # measured off (session 10)
+    refined = parse_scenario(text + "  envelope_refinements: 2\n", "p.yaml").planner
+    assert refined.envelope_refinements == 2
     assert not options.whole_motion_retry  # measured off (issue #17)
     assert parse_scenario(text + "  whole_motion_retry: true\n",
                           "p.yaml").planner.whole_motion_retry
@@ -257,6 +260,8 @@ BAD_EDITS = [
      "planner.plan_cost", "true or false"),
     ("negative plan cost rounds", "goal:", "planner: {plan_cost_rounds: -1}\ngoal:",
      "planner.plan_cost_rounds", "at least 0"),
+    ("too many envelope refinements", "goal:", "planner: {envelope_refinements: 101}\ngoal:",
+     "planner.envelope_refinements", "expected a whole number from 0 to 100 (got 101)"),
     ("block bound steps a fraction", "goal:", "planner: {plan_cost_bound_steps: 2.5}\ngoal:",
      "planner.plan_cost_bound_steps", "expected a whole number (got 2.5)"),
     ("start penetrates", "start: [0, 0.1, 0]", "start: [0, 0.09, 0]", "start",

@@ -26,6 +26,7 @@ from vimiqp.options import (
     MAX_SEED,
     MAX_SLICES,
     MAX_TIME_LIMIT,
+    WHOLE_RANGES,
     PlannerOptions,
 )
 from vimiqp.scenario.block import MAX_ANGLE, Block, item_line
@@ -70,7 +71,7 @@ PLANNER_KEYS = ("slices", "slice_range", "dt", "max_samples", "mccormick_segment
                 "plan_cost_bound_steps", "land_samples", "ground_samples", "pivot_first",
                 "goal_first", "whole_motion_retry", "edge_rejections",
                 "edge_resamples", "resample_deterministic", "arrival_regrasps",
-                "exact_boundary_torque")
+                "exact_boundary_torque", "envelope_refinements")
 
 
 def parse_scenario(text: str, source: str) -> Scenario:
@@ -207,6 +208,9 @@ def _planner(block: Block, defaults: PlannerOptions) -> PlannerOptions:
                                        hi=MAX_SAMPLES),
         exact_boundary_torque=block.flag("exact_boundary_torque",
                                          defaults.exact_boundary_torque),
+        envelope_refinements=block.integer("envelope_refinements",
+                                           defaults.envelope_refinements, lo=0,
+                                           hi=WHOLE_RANGES["envelope_refinements"][1]),
     )
     try:
         return defaults.with_overrides(**values)
