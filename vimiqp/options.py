@@ -46,7 +46,7 @@ NON_NEGATIVE = ("touch_tolerance", "contact_snap", "finger_radius", "p_inside", 
 FLAGS = ("pivot_samples", "pivot_first", "goal_first", "land_samples", "ground_samples",
          "every_proposal", "exact_polish", "incremental", "finger_sweeps", "screen_knots",
          "qp_by_cutting_planes", "plan_cost", "whole_motion_retry", "resample_deterministic",
-         "exact_boundary_torque")
+         "exact_boundary_torque", "table_rests")
 MAX_TIME_SCALE = 64.0  # a motion's knots per leg at most this many times the paced number
 
 @dataclass(frozen=True)
@@ -142,6 +142,10 @@ class PlannerOptions:
     successor_order: str = "value"  # "value" (Sec. IV-A.3) or "random" (an ablation)
     dwell_steps: int = 3  # rest steps before a motion on every other try (regrasping)
     chunk_steps: int = 6  # new steps per contact optimisation call in incremental mode
+    # traversal: a later chunk that fails with both windows is tried once more after
+    # dwell_steps of rest, the table holding the object while the fingers move
+    # (search/windows.py, _rest_before)
+    table_rests: bool = False
     # a motion whose later chunk fails: solved once more in one call (search/windows.py).
     # Off: it bought no paper task at 60 s and cost the corridor (its whole-motion calls
     # ran 4-18 s), docs/performance.md, "The whole motion in one call"

@@ -71,7 +71,7 @@ PLANNER_KEYS = ("slices", "slice_range", "dt", "max_samples", "mccormick_segment
                 "plan_cost_bound_steps", "land_samples", "ground_samples", "pivot_first",
                 "goal_first", "whole_motion_retry", "edge_rejections",
                 "edge_resamples", "resample_deterministic", "arrival_regrasps",
-                "exact_boundary_torque", "envelope_refinements")
+                "exact_boundary_torque", "envelope_refinements", "table_rests")
 
 
 def parse_scenario(text: str, source: str) -> Scenario:
@@ -211,6 +211,7 @@ def _planner(block: Block, defaults: PlannerOptions) -> PlannerOptions:
         envelope_refinements=block.integer("envelope_refinements",
                                            defaults.envelope_refinements, lo=0,
                                            hi=WHOLE_RANGES["envelope_refinements"][1]),
+        table_rests=block.flag("table_rests", defaults.table_rests),
     )
     try:
         return defaults.with_overrides(**values)

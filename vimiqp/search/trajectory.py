@@ -42,6 +42,21 @@ class Trajectory:
             self.poses.append(np.asarray(p, dtype=float))
             self.contacts.append(None)
 
+    def insert(self, at: int, poses: np.ndarray) -> None:
+        """Put ``poses`` (K x 3) in before step ``at``, their contacts unsolved; the
+        contacts from ``at`` on are dropped too, since their velocities change."""
+        tail = self.poses[at:]
+        self.truncate(at)
+        self.extend(poses)
+        self.extend(np.array(tail).reshape(-1, 3))
+
+    def remove(self, at: int, count: int) -> None:
+        """Take out ``count`` steps from ``at`` (what ``insert`` put in); the contacts
+        from ``at`` on are dropped."""
+        tail = self.poses[at + count:]
+        self.truncate(at)
+        self.extend(np.array(tail).reshape(-1, 3))
+
     def array(self) -> np.ndarray:
         return np.array(self.poses).reshape(-1, 3)
 

@@ -9,6 +9,8 @@ from __future__ import annotations
 import logging
 from dataclasses import replace
 
+import numpy as np
+
 from vimiqp.contact import CtoResult, build_problem, solve_cto
 from vimiqp.search.exactness import exact_enough, torque_scale
 from vimiqp.search.state import OutOfTime, Search
@@ -32,6 +34,8 @@ def check_contacts(search: Search, length: int, goal: bool) -> bool:
     while ok and stop < total:
         first, stop = stop, min(total, stop + chunk)
         ok = _solve_chunk(search, first, first, stop, goal and stop == total)
+        if ok and len(search.trajectory) > total:  # a rest was put in before the chunk
+            stop, total = stop + len(search.trajectory) - total, len(search.trajectory)
     if not ok and stop > length + chunk and o.whole_motion_retry:
         # The earlier chunks, solved without seeing this one, may have chosen contacts it
         # cannot continue: a thin block laid down about its corner needs its squeeze from
@@ -47,10 +51,31 @@ def _solve_chunk(search: Search, first: int, fixed_end: int, stop: int, cost: bo
     o = search.options
     if _solve_range(search, first, stop, cost):
         return True
+    if first == fixed_end and _rest_before(search, first, stop, cost):
+        return True  # a later chunk of the motion, after a rest on the table
     wide = max(0, fixed_end - o.wide_window)
     if wide >= first or o.wide_window <= o.window:
         return False  # the wider window would free no step that this one did not
     return _solve_range(search, wide, stop, cost)
+
+
+def _rest_before(search: Search, first: int, stop: int, cost: bool) -> bool:
+    """Traversal plane: put ``dwell_steps`` copies of the pose before step ``first`` in
+    before it and solve the chunk again with them, after the narrow window failed and
+    before the wide one (10-15 s a call on table-obstacles-02, docs/performance.md). The table
+    holds a resting object, so during the rest the fingers can move to the contacts the
+    chunk needs (paper Sec. V's alternating contacts); the wide window had to find them
+    within the moving steps before. Whether it solved; if not, the rest is taken out."""
+    o = search.options
+    if not o.table_rests or search.scenario.plane != "traversal" or o.dwell_steps == 0:
+        return False
+    rest = np.repeat(search.trajectory.poses[first - 1].reshape(1, 3), o.dwell_steps, axis=0)
+    search.trajectory.insert(first, rest)
+    if _solve_range(search, first, stop + o.dwell_steps, cost):
+        log.debug("a rest of %d steps before step %d", o.dwell_steps, first)
+        return True
+    search.trajectory.remove(first, o.dwell_steps)
+    return False
 
 
 def regrasp_arrival(search: Search, start: int, end: int,
