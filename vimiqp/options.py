@@ -142,10 +142,12 @@ class PlannerOptions:
     successor_order: str = "value"  # "value" (Sec. IV-A.3) or "random" (an ablation)
     dwell_steps: int = 3  # rest steps before a motion on every other try (regrasping)
     chunk_steps: int = 6  # new steps per contact optimisation call in incremental mode
-    # traversal: a later chunk that fails with both windows is tried once more after
-    # dwell_steps of rest, the table holding the object while the fingers move
-    # (search/windows.py, _rest_before)
-    table_rests: bool = False
+    # traversal: a later chunk of a motion whose narrow window fails is tried once more
+    # after dwell_steps of rest, the table holding the object while the fingers move,
+    # before the wide window (search/windows.py, _rest_before). On: the ten traversal
+    # suite tasks 7 against 5 of 10, the traversal unpeg 10 of 10 either way (seeds 0-9,
+    # 60 s, one batch; docs/performance.md, "Rests on the table")
+    table_rests: bool = True
     # a motion whose later chunk fails: solved once more in one call (search/windows.py).
     # Off: it bought no paper task at 60 s and cost the corridor (its whole-motion calls
     # ran 4-18 s), docs/performance.md, "The whole motion in one call"

@@ -155,6 +155,8 @@ def test_planner_block_maps_to_options_in_radians():
     assert parse_scenario(text + "  ground_samples: true\n", "p.yaml").planner.ground_samples
     assert options.pivot_first  # a resting object's turn pivots first (issue #17)
     assert not parse_scenario(text + "  pivot_first: false\n", "p.yaml").planner.pivot_first
+    assert options.table_rests  # on since session 26
+    assert not parse_scenario(text + "  table_rests: false\n", "p.yaml").planner.table_rests
     assert options.envelope_refinements == 0  # measured off (session 10)
     refined = parse_scenario(text + "  envelope_refinements: 2\n", "p.yaml").planner
     assert refined.envelope_refinements == 2

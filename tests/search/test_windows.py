@@ -19,6 +19,7 @@ from vimiqp.motion.sampling import pivot_motion
 from vimiqp.options import PlannerOptions
 from vimiqp.scenario import Environment, Fingers, ObjectShape, Pose, Scenario
 from vimiqp.search import plan_contacts
+from vimiqp.search.trajectory import Trajectory
 from vimiqp.verify import verify_plan
 
 PREFIX, MOTION = 20, 14  # accepted steps before the motion, its new knots
@@ -36,8 +37,51 @@ def _calls(monkeypatch, answers: dict[tuple[int, int], bool], **options: object
 
     monkeypatch.setattr(windows, "_solve_range", solve)
     options = {"whole_motion_retry": True, **options}
-    search = SimpleNamespace(options=PlannerOptions(**options), trajectory=[0] * (PREFIX + MOTION))
+    search = SimpleNamespace(options=PlannerOptions(**options), trajectory=[0] * (PREFIX + MOTION),
+                             scenario=SimpleNamespace(plane="sagittal"))
     return windows.check_contacts(search, PREFIX, goal=False), seen  # type: ignore[arg-type]
+
+
+def _table_calls(monkeypatch, answers: dict[tuple[int, int], bool], plane: str = "traversal"
+                 ) -> tuple[bool, list[tuple[int, int]], Trajectory]:
+    """As ``_calls``, on a real trajectory (x = 0.01 m per step) in ``plane``, so that a
+    rest on the table can be put in; the options' defaults (no whole-motion call)."""
+    seen: list[tuple[int, int]] = []
+
+    def solve(search, first: int, stop: int, cost: bool) -> bool:
+        seen.append((first, stop))
+        return answers.get((first, stop), True)
+
+    monkeypatch.setattr(windows, "_solve_range", solve)
+    trajectory = Trajectory()
+    trajectory.extend(np.array([[0.01 * k, 0.2, 0.0] for k in range(PREFIX + MOTION)]))
+    search = SimpleNamespace(options=PlannerOptions(), trajectory=trajectory,
+                             scenario=SimpleNamespace(plane=plane))
+    ok = windows.check_contacts(search, PREFIX, goal=False)  # type: ignore[arg-type]
+    return ok, seen, trajectory
+
+
+def test_a_later_chunk_on_the_table_rests_before_the_wide_window(monkeypatch) -> None:
+    """The second chunk (26..31) fails: dwell_steps (3) copies of step 25's pose go in
+    before it and the chunk is solved with them (26..34), then the motion goes on."""
+    ok, seen, trajectory = _table_calls(monkeypatch, {(26, 32): False})
+    assert ok and seen == [(18, 26), (26, 32), (26, 35), (35, 37)]
+    poses = trajectory.array()
+    assert len(poses) == PREFIX + MOTION + 3
+    assert np.array_equal(poses[26:29], np.repeat(poses[25:26], 3, axis=0))
+    assert poses[29, 0] == pytest.approx(0.26) and poses[-1, 0] == pytest.approx(0.33)
+
+
+def test_a_failed_rest_is_taken_out_and_the_wide_window_follows(monkeypatch) -> None:
+    ok, seen, trajectory = _table_calls(monkeypatch, {(26, 32): False, (26, 35): False})
+    assert ok and seen == [(18, 26), (26, 32), (26, 35), (18, 32), (32, 34)]
+    assert np.allclose(trajectory.array()[:, 0], 0.01 * np.arange(PREFIX + MOTION))
+
+
+def test_no_rest_in_the_sagittal_plane(monkeypatch) -> None:
+    """There the fingers carry the weight of an object in the air: a rest is no regrasp."""
+    ok, seen, _ = _table_calls(monkeypatch, {(26, 32): False}, plane="sagittal")
+    assert ok and seen == [(18, 26), (26, 32), (18, 32), (32, 34)]
 
 
 def test_chunks_after_a_window_of_the_prefix(monkeypatch) -> None:
