@@ -140,7 +140,9 @@ class PlannerOptions:
     window: int = 2  # steps of the accepted prefix left free in incremental mode
     wide_window: int = 8  # prefix steps freed on a retry when the narrow window fails
     successor_order: str = "value"  # "value" (Sec. IV-A.3) or "random" (an ablation)
-    dwell_steps: int = 3  # rest steps before a motion on every other try (regrasping)
+    # rest steps before a motion on every other try, and before a failing later chunk on
+    # the table (table_rests): the fingers regrasp while the object rests
+    dwell_steps: int = 3
     chunk_steps: int = 6  # new steps per contact optimisation call in incremental mode
     # traversal: a later chunk of a motion whose narrow window fails is tried once more
     # after dwell_steps of rest, the table holding the object while the fingers move,

@@ -42,20 +42,18 @@ class Trajectory:
             self.poses.append(np.asarray(p, dtype=float))
             self.contacts.append(None)
 
-    def insert(self, at: int, poses: np.ndarray) -> None:
-        """Put ``poses`` (K x 3) in before step ``at``, their contacts unsolved; the
-        contacts from ``at`` on are dropped too, since their velocities change."""
-        tail = self.poses[at:]
-        self.truncate(at)
-        self.extend(poses)
-        self.extend(np.array(tail).reshape(-1, 3))
+    def insert_rest(self, at: int, steps: int) -> None:
+        """Put ``steps`` copies of step ``at - 1``'s pose in before step ``at``: the object
+        rests there. The contacts from ``at`` on are dropped, since their velocities
+        change."""
+        self.poses[at:at] = [self.poses[at - 1].copy() for _ in range(steps)]
+        self.contacts[at:] = [None] * (len(self.poses) - at)
 
     def remove(self, at: int, count: int) -> None:
-        """Take out ``count`` steps from ``at`` (what ``insert`` put in); the contacts
-        from ``at`` on are dropped."""
-        tail = self.poses[at + count:]
-        self.truncate(at)
-        self.extend(np.array(tail).reshape(-1, 3))
+        """Take out ``count`` steps from ``at`` (a rest ``insert_rest`` put in); the
+        contacts from ``at`` on are dropped."""
+        del self.poses[at:at + count]
+        self.contacts[at:] = [None] * (len(self.poses) - at)
 
     def array(self) -> np.ndarray:
         return np.array(self.poses).reshape(-1, 3)

@@ -9,8 +9,6 @@ from __future__ import annotations
 import logging
 from dataclasses import replace
 
-import numpy as np
-
 from vimiqp.contact import CtoResult, build_problem, solve_cto
 from vimiqp.search.exactness import exact_enough, torque_scale
 from vimiqp.search.state import OutOfTime, Search
@@ -69,8 +67,7 @@ def _rest_before(search: Search, first: int, stop: int, cost: bool) -> bool:
     o = search.options
     if not o.table_rests or search.scenario.plane != "traversal" or o.dwell_steps == 0:
         return False
-    rest = np.repeat(search.trajectory.poses[first - 1].reshape(1, 3), o.dwell_steps, axis=0)
-    search.trajectory.insert(first, rest)
+    search.trajectory.insert_rest(first, o.dwell_steps)
     if _solve_range(search, first, stop + o.dwell_steps, cost):
         log.debug("a rest of %d steps before step %d", o.dwell_steps, first)
         return True
